@@ -4,10 +4,17 @@
 
 namespace tauview {
 
+namespace {
+uint64_t pack(uint32_t front, uint32_t back) { return uint64_t(back) << 32 | front; }
+uint32_t front_of(uint64_t b) { return uint32_t(b); }
+uint32_t back_of(uint64_t b) { return uint32_t(b >> 32); }
+}  // namespace
+
 int ThreadPool::hardware_threads() { return std::max(1, int(std::thread::hardware_concurrency())); }
 
 ThreadPool::ThreadPool(int workers) {
   if (workers < 0) workers = hardware_threads() - 1;
+  ranges_ = std::vector<Range>(size_t(workers) + 1);
   for (int i = 0; i < workers; ++i) workers_.emplace_back([this, i] { worker_main(i + 1); });
 }
 
@@ -20,12 +27,40 @@ ThreadPool::~ThreadPool() {
   for (auto& t : workers_) t.join();
 }
 
-void ThreadPool::work(int slot) {
-  for (;;) {
-    int i = next_.fetch_add(1, std::memory_order_relaxed);
-    if (i >= count_) break;
-    (*fn_)(i, slot);
+bool ThreadPool::take_own(int slot, int& index) {
+  std::atomic<uint64_t>& r = ranges_[size_t(slot)].bounds;
+  uint64_t b = r.load(std::memory_order_relaxed);
+  while (front_of(b) < back_of(b)) {
+    if (r.compare_exchange_weak(b, pack(front_of(b) + 1, back_of(b)), std::memory_order_relaxed)) {
+      index = int(front_of(b));
+      return true;
+    }
   }
+  return false;
+}
+
+bool ThreadPool::steal(int& index) {
+  for (;;) {
+    int victim = -1;
+    uint32_t most = 0;
+    for (int s = 0; s < threads_; ++s) {
+      uint64_t b = ranges_[size_t(s)].bounds.load(std::memory_order_relaxed);
+      if (front_of(b) < back_of(b) && back_of(b) - front_of(b) > most) most = back_of(b) - front_of(b), victim = s;
+    }
+    if (victim < 0) return false;  // every range is empty: the job is handed out
+    std::atomic<uint64_t>& r = ranges_[size_t(victim)].bounds;
+    uint64_t b = r.load(std::memory_order_relaxed);
+    if (front_of(b) < back_of(b) &&
+        r.compare_exchange_weak(b, pack(front_of(b), back_of(b) - 1), std::memory_order_relaxed)) {
+      index = int(back_of(b) - 1);
+      return true;
+    }
+  }
+}
+
+void ThreadPool::work(int slot) {
+  int i = 0;
+  while (take_own(slot, i) || steal(i)) (*fn_)(i, slot);
 }
 
 void ThreadPool::worker_main(int slot) {
@@ -57,8 +92,12 @@ void ThreadPool::run(int count, int threads, const std::function<void(int, int)>
   {
     std::lock_guard lock(mutex_);
     fn_ = &fn;
-    count_ = count;
-    next_.store(0, std::memory_order_relaxed);
+    threads_ = helpers + 1;
+    for (int s = 0; s < threads_; ++s) {
+      const uint64_t front = uint64_t(count) * uint64_t(s) / uint64_t(threads_);
+      const uint64_t back = uint64_t(count) * uint64_t(s + 1) / uint64_t(threads_);
+      ranges_[size_t(s)].bounds.store(pack(uint32_t(front), uint32_t(back)), std::memory_order_relaxed);
+    }
     active_workers_ = helpers;
     pending_ = helpers;
     ++generation_;

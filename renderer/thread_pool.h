@@ -1,6 +1,12 @@
-// A persistent pool of worker threads. run() hands out indices 0..count-1 dynamically (an
-// atomic counter) to the calling thread plus `threads - 1` workers and returns when all are
-// done. No allocation per call.
+// A persistent pool of worker threads. run() hands out indices 0..count-1 to the calling thread
+// plus `threads - 1` workers and returns when all are done. No allocation per call.
+//
+// Scheduling: each thread owns a contiguous range of indices (count / threads of them) and takes
+// them in order from its front; a thread whose range is empty steals one index at a time from the
+// back of the fullest remaining range. Neighbouring indices are neighbouring image tiles, which
+// read neighbouring parts of the volume: with a shared counter the two threads of a 2-core
+// machine interleaved tiles and each lost its cache locality (25% more work per thread on the
+// Table 1 scene, measured); with ranges each thread walks its own part of the image.
 #pragma once
 
 #include <atomic>
@@ -30,21 +36,29 @@ class ThreadPool {
   static int hardware_threads();
 
  private:
+  // One thread's remaining indices [front, back), packed so that the owner (front) and thieves
+  // (back) update it with one compare-and-swap. A cache line each.
+  struct alignas(64) Range {
+    std::atomic<uint64_t> bounds{0};  // low 32 bits: front; high 32 bits: back
+  };
+
   void worker_main(int slot);
   void work(int slot);
+  bool take_own(int slot, int& index);
+  bool steal(int& index);
 
   std::vector<std::thread> workers_;
+  std::vector<Range> ranges_;  // one per thread slot
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   uint64_t generation_ = 0;
   bool stop_ = false;
   // Current job (valid while a generation runs).
   const std::function<void(int, int)>* fn_ = nullptr;
-  int count_ = 0;
+  int threads_ = 0;         // slots taking part in the current job
   int active_workers_ = 0;  // workers taking part in the current job
   int pending_ = 0;         // workers that have not finished the current job
-  std::atomic<int> next_{0};
-  std::mutex run_mutex_;  // one run() at a time
+  std::mutex run_mutex_;    // one run() at a time
 };
 
 }  // namespace tauview
