@@ -15,6 +15,23 @@
 
 namespace tauview {
 
+// The frame's rays in float, precomputed once per frame from the double camera (make_ray_frame):
+// pixel (px, py) has, in voxel coordinates,
+//   perspective: origin o, direction (v / |v|) * inv_spacing with v = (a + px b) + py c
+//                (world space; a, b, c fold Camera::ray's pixel mapping into two slopes);
+//   ortho:       origin (a + px b) + py c, direction dir.
+// Every kernel builds its rays with exactly these float operations (scalar setup_ray and the
+// SIMD packets alike), so all of them march the same positions; world t is the distance along
+// the ray, as with Camera::ray.
+struct RayFrame {
+  bool ortho = false;
+  float a[3] = {}, b[3] = {}, c[3] = {};
+  float o[3] = {};    // perspective: the camera position in voxel coordinates
+  float dir[3] = {};  // ortho: the direction in voxel coordinates
+  float inv_spacing[3] = {1, 1, 1};
+  float hi[3] = {};   // the box is [0, n - 1] per axis
+};
+
 // Everything a tile kernel reads; immutable during a frame.
 struct KernelContext {
   const Scene* scene = nullptr;
@@ -22,6 +39,7 @@ struct KernelContext {
   const BakedTables* tables = nullptr;
   const EmptySpaceMap* ess = nullptr;  // null when ESS is off
   Camera camera;
+  RayFrame rays;
   RenderOptions opts;
   int nx = 0, ny = 0, nz = 0;
   const uint8_t* data8 = nullptr;        // plain samples (one of data8/data16)
@@ -40,15 +58,18 @@ struct KernelContext {
   // macrocell: {t_min, t_max}, empty (t_min > t_max) when the projections of those cells' boxes,
   // padded by a pixel, miss the block. The macrocell walk of its rays starts and ends there.
   // Null: walk every ray through the whole box.
+  // When the ranges come from the map's own cells (coverage_walk false), a packet samples its
+  // block's whole range; otherwise (coarser cells) its rays walk the map within it.
   const float* coverage = nullptr;
   int coverage_w = 0;
+  bool coverage_walk = true;
 };
 
 inline constexpr int kCoverageBlock = 4;  // pixels; every SIMD packet lies inside one block
 
-// Fills cov with the coverage of c (c.ess, camera, image size): 2 floats per block, row-major,
-// ceil(width / kCoverageBlock) blocks per row. False when it does not apply (render.cpp).
-bool ess_coverage(const KernelContext& c, std::vector<float>& cov);
+// Fills cov (render.h) with the coverage of c (c.ess, camera, image size). False when it does
+// not apply (render.cpp).
+bool ess_coverage(const KernelContext& c, Coverage& cov);
 
 struct Tile {
   int x0, y0, x1, y1;
@@ -82,6 +103,9 @@ struct RaySetup {
   int k0[kMaxSpans] = {}, k1[kMaxSpans] = {};
   float nominal = 0;  // in-box length / step
 };
+
+// Fills c.rays from c.camera, c.opts (image size), c.box_min, c.spacing and c.nx/ny/nz.
+void make_ray_frame(KernelContext& c);
 
 // Builds the set-up for pixel (px, py); with ctx.ess, spans cover only non-empty macrocells
 // (padded by one sample each side), so skipping can only remove exactly-zero segments.

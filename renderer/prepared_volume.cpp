@@ -104,6 +104,22 @@ EmptySpaceMap classify_macrocells(const PreparedVolume& v, const BakedTables& t)
     m.empty[i] = e;
     m.empty_count += e;
   }
+  // Halve the grid until one group is left.
+  int cell = m.cell, gx = m.gx, gy = m.gy, gz = m.gz;
+  const uint8_t* fine = m.empty.data();
+  while (gx > 1 || gy > 1 || gz > 1) {
+    EmptySpaceMap::Level l;
+    l.cell = cell * 2, l.gx = (gx + 1) / 2, l.gy = (gy + 1) / 2, l.gz = (gz + 1) / 2;
+    l.empty.assign(size_t(l.gx) * l.gy * l.gz, 1);
+    for (int z = 0; z < gz; ++z)
+      for (int y = 0; y < gy; ++y)
+        for (int x = 0; x < gx; ++x)
+          if (!fine[(size_t(z) * gy + y) * gx + x]) l.empty[(size_t(z / 2) * l.gy + y / 2) * l.gx + x / 2] = 0;
+    l.nonempty = size_t(std::count(l.empty.begin(), l.empty.end(), uint8_t(0)));
+    cell = l.cell, gx = l.gx, gy = l.gy, gz = l.gz;
+    m.coarse.push_back(std::move(l));
+    fine = m.coarse.back().empty.data();
+  }
   return m;
 }
 

@@ -20,7 +20,9 @@ enum class Layout { plain, redundant };
 const char* layout_name(Layout l);
 Layout parse_layout(const std::string& name);  // throws Error
 
-inline constexpr int kMacrocellSize = 8;  // voxels per macrocell edge
+// Voxels per macrocell edge. 4 rather than 8: on the Table 1 scene the rays' non-empty stretches
+// shrink by 30% (fewer samples) for a longer macrocell walk, 5-10% faster per frame (measured).
+inline constexpr int kMacrocellSize = 4;
 
 struct MacrocellGrid {
   int cell = kMacrocellSize;
@@ -59,6 +61,15 @@ struct EmptySpaceMap {
   std::vector<uint8_t> empty;  // 1 = empty
   size_t empty_count = 0;
   bool is_empty(int x, int y, int z) const { return empty[(size_t(z) * gy + size_t(y)) * gx + size_t(x)] != 0; }
+  // Coarser copies for the kernels' screen coverage (kernel.h): level k groups 2^(k+1) cells
+  // per edge and is non-empty where any cell it holds is. Built down to a single group.
+  struct Level {
+    int cell = 0;  // voxels per edge
+    int gx = 0, gy = 0, gz = 0;
+    std::vector<uint8_t> empty;
+    size_t nonempty = 0;
+  };
+  std::vector<Level> coarse;
 };
 EmptySpaceMap classify_macrocells(const PreparedVolume& v, const BakedTables& t);
 

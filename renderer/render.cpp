@@ -173,35 +173,78 @@ void ess_spans(const KernelContext& c, const double o[3], const double d[3], dou
 
 }  // namespace
 
+void make_ray_frame(KernelContext& c) {
+  const Camera& cam = c.camera;
+  const double W = c.opts.width, H = c.opts.height, aspect = W / H, he = cam.half_extent;
+  // Camera::ray: sx = ((px + 0.5) / W * 2 - 1) * aspect * he, sy = (1 - (py + 0.5) / H * 2) * he.
+  const double sx0 = (1.0 / W - 1.0) * aspect * he, sx1 = 2.0 * aspect * he / W;
+  const double sy0 = (1.0 - 1.0 / H) * he, sy1 = -2.0 * he / H;
+  RayFrame& f = c.rays;
+  f.ortho = cam.ortho;
+  const int n[3] = {c.nx, c.ny, c.nz};
+  for (int a = 0; a < 3; ++a) {
+    const double sp = c.spacing[a];
+    f.inv_spacing[a] = float(1.0 / sp);
+    f.hi[a] = float(n[a] - 1);
+    if (cam.ortho) {
+      f.a[a] = float((cam.position[a] + cam.right[a] * sx0 + cam.up[a] * sy0 - c.box_min[a]) / sp);
+      f.b[a] = float(cam.right[a] * sx1 / sp);
+      f.c[a] = float(cam.up[a] * sy1 / sp);
+      f.dir[a] = float(cam.forward[a] / sp);
+    } else {
+      f.a[a] = float(cam.forward[a] + cam.right[a] * sx0 + cam.up[a] * sy0);
+      f.b[a] = float(cam.right[a] * sx1);
+      f.c[a] = float(cam.up[a] * sy1);
+      f.o[a] = float((cam.position[a] - c.box_min[a]) / sp);
+    }
+  }
+}
+
 void setup_ray(const KernelContext& c, int px, int py, RaySetup& r) {
   r.hit = false;
   r.spans = 0;
-  Vec3 o, d;
-  c.camera.ray(px, py, c.opts.width, c.opts.height, o, d);
-  double ov[3], dv[3];
-  for (int a = 0; a < 3; ++a) {
-    ov[a] = (o[a] - c.box_min[a]) / c.spacing[a];
-    dv[a] = d[a] / c.spacing[a];
+  const RayFrame& f = c.rays;
+  const float fx = float(px), fy = float(py);
+  float o[3], d[3];
+  if (f.ortho) {
+    for (int a = 0; a < 3; ++a) o[a] = (f.a[a] + fx * f.b[a]) + fy * f.c[a], d[a] = f.dir[a];
+  } else {
+    float v[3];
+    for (int a = 0; a < 3; ++a) v[a] = (f.a[a] + fx * f.b[a]) + fy * f.c[a];
+    const float inv_len = 1.0f / std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int a = 0; a < 3; ++a) o[a] = f.o[a], d[a] = v[a] * inv_len * f.inv_spacing[a];
   }
-  const int n[3] = {c.nx, c.ny, c.nz};
-  double t_in, t_out;
-  if (!intersect_box(ov, dv, n, t_in, t_out)) return;
-  double len = t_out - t_in, step = c.step;
+  // Slab test against [0, n - 1]; the operations of the SIMD packets' set-up, in their order.
+  float t_in = 0, t_out = std::numeric_limits<float>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-30f) {
+      if (o[a] < 0 || o[a] > f.hi[a]) return;
+      continue;
+    }
+    const float inv = 1.0f / d[a];
+    float t1 = (0.0f - o[a]) * inv, t2 = (f.hi[a] - o[a]) * inv;
+    if (t2 < t1) std::swap(t1, t2);
+    if (t_in < t1) t_in = t1;
+    if (t2 < t_out) t_out = t2;
+  }
+  if (!(t_out > t_in)) return;
   r.hit = true;
-  r.ox = float(ov[0]), r.oy = float(ov[1]), r.oz = float(ov[2]);
-  r.dx = float(dv[0]), r.dy = float(dv[1]), r.dz = float(dv[2]);
-  r.t0 = float(t_in);
-  r.nominal = float(len / step);
-  double steps = len / step;
-  r.k_full = int(std::floor(steps));
-  r.tail = float(steps - r.k_full);
+  r.ox = o[0], r.oy = o[1], r.oz = o[2];
+  r.dx = d[0], r.dy = d[1], r.dz = d[2];
+  r.t0 = t_in;
+  const float steps = (t_out - t_in) / c.step;
+  r.nominal = steps;
+  const float k_full = std::floor(steps);
+  r.k_full = int(k_full);
+  r.tail = steps - k_full;
   if (r.tail < 1e-4f) r.tail = 0;
-  r.t_tail = float(t_out);
+  r.t_tail = t_out;
   if (!c.ess) {
     r.spans = 1;
     r.k0[0] = 0, r.k1[0] = r.k_full;
     return;
   }
+  const double ov[3] = {o[0], o[1], o[2]}, dv[3] = {d[0], d[1], d[2]};
   ess_spans(c, ov, dv, t_in, t_out, r);
 }
 
@@ -315,65 +358,90 @@ void tile_reference(const KernelContext& c, const Tile& tile, float* out, TileSt
 
 namespace {
 constexpr int kTileSize = 16;
+constexpr size_t kCoverageCells = 4096;
 static_assert(kTileSize % kCoverageBlock == 0, "coverage blocks tile the tiles");
 }  // namespace
 
-// The ESS screen coverage of kernel.h: each non-empty macrocell's box (in world space, the full
+// The ESS screen coverage of kernel.h. Each non-empty macrocell's box (in world space, the full
 // cell even where it overhangs the volume) is projected through the camera's own pixel mapping
 // (Camera::ray inverted: the corner P = pos + l * (fw + sx * rt + sy * up), or pos + sx * rt +
 // sy * up + l * fw for ortho), and the blocks of its pixel rectangle, padded by a pixel, get the
 // cell's range of t: perspective, from the camera's distance to the box to its farthest corner
 // (t is the world distance along a unit ray from the camera); ortho, l over the corners. The
-// ranges are widened by a relative 1e-5 against rounding. Returns false (no coverage: walk every
-// ray) when a corner is not in front of a perspective camera, the camera basis is degenerate,
-// or the grid has too many non-empty cells for this to pay.
-bool ess_coverage(const KernelContext& c, std::vector<float>& cov) {
+// ranges are widened by a relative 1e-5 against rounding. The corners are the lattice points of
+// the grid, projected once each (a point is a corner of up to 8 cells).
+//
+// The grid is the finest level of the map with at most kCoverageCells non-empty cells and
+// kCoverageCells * 8 lattice points (a serial part of the frame: coarser levels bound the rays
+// less tightly but cost less). Returns false (no coverage: walk every ray) when a corner of a
+// non-empty cell is not in front of a perspective camera or the camera basis is degenerate.
+bool ess_coverage(const KernelContext& c, Coverage& cov) {
   const EmptySpaceMap& m = *c.ess;
-  const size_t cells = size_t(m.gx) * size_t(m.gy) * size_t(m.gz);
-  if (cells - m.empty_count > 4096) return false;
+  int cell = m.cell, gx = m.gx, gy = m.gy, gz = m.gz;
+  const uint8_t* empty = m.empty.data();
+  size_t nonempty = size_t(gx) * size_t(gy) * size_t(gz) - m.empty_count;
+  auto points = [&] { return size_t(gx + 1) * size_t(gy + 1) * size_t(gz + 1); };
+  for (size_t l = 0; nonempty > kCoverageCells || points() > 8 * kCoverageCells; ++l) {
+    if (l == m.coarse.size()) return false;
+    const EmptySpaceMap::Level& lv = m.coarse[l];
+    cell = lv.cell, gx = lv.gx, gy = lv.gy, gz = lv.gz, empty = lv.empty.data(), nonempty = lv.nonempty;
+  }
+  cov.cell = cell;
   const Camera& cam = c.camera;
   const int W = c.opts.width, H = c.opts.height;
   const int bw = (W + kCoverageBlock - 1) / kCoverageBlock, bh = (H + kCoverageBlock - 1) / kCoverageBlock;
-  cov.resize(size_t(bw) * size_t(bh) * 2);
-  for (size_t i = 0; i < cov.size(); i += 2) cov[i] = std::numeric_limits<float>::infinity(), cov[i + 1] = -cov[i];
+  cov.ranges.resize(size_t(bw) * size_t(bh) * 2);
+  for (size_t i = 0; i < cov.ranges.size(); i += 2)
+    cov.ranges[i] = std::numeric_limits<float>::infinity(), cov.ranges[i + 1] = -cov.ranges[i];
   // Inverse of the matrix with columns fw, rt, up.
   const Vec3 f = cam.forward, r = cam.right, u = cam.up;
   const Vec3 c0 = cross(r, u), c1 = cross(u, f), c2 = cross(f, r);
   const double det = dot(f, c0);
   if (!(std::abs(det) > 1e-9) || !(cam.half_extent > 0)) return false;
   const double aspect = double(W) / double(H), he = cam.half_extent;
-  const double b = m.cell;
-  for (int z = 0; z < m.gz; ++z)
-    for (int y = 0; y < m.gy; ++y)
-      for (int x = 0; x < m.gx; ++x) {
-        if (m.is_empty(x, y, z)) continue;
-        double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300, t_lo = 1e300, t_hi = -1e300;
-        Vec3 box_lo, box_hi;
-        const int g0[3] = {x, y, z};
-        for (int a = 0; a < 3; ++a) {
-          box_lo[a] = c.box_min[a] + g0[a] * b * c.spacing[a];
-          box_hi[a] = c.box_min[a] + (g0[a] + 1) * b * c.spacing[a];
+  const double b = cell;
+  // Lattice point (i, j, k): pixel x, pixel y, t; NaN pixel x behind a perspective camera.
+  const int lx = gx + 1, ly = gy + 1, lz = gz + 1;
+  cov.lattice.resize(points() * 3);
+  double* lat = cov.lattice.data();
+  for (int k = 0; k < lz; ++k)
+    for (int j = 0; j < ly; ++j)
+      for (int i = 0; i < lx; ++i, lat += 3) {
+        const Vec3 p{c.box_min[0] + i * b * c.spacing[0], c.box_min[1] + j * b * c.spacing[1],
+                     c.box_min[2] + k * b * c.spacing[2]};
+        const Vec3 v = p - cam.position;
+        // (l, sx', sy') = M^-1 v with M = [fw rt up]: rows of the inverse are c0, c1, c2 / det.
+        const double l = dot(v, c0) / det, a1 = dot(v, c1) / det, a2 = dot(v, c2) / det;
+        double sx = a1, sy = a2, t = l;
+        if (!cam.ortho) {
+          sx = a1 / l, sy = a2 / l;
+          t = length(v);
         }
+        lat[0] = cam.ortho || l > 1e-9 ? (sx / he / aspect + 1.0) * 0.5 * W - 0.5 : std::nan("");
+        lat[1] = (1.0 - sy / he) * 0.5 * H - 0.5;
+        lat[2] = t;
+      }
+  const size_t sy_l = size_t(lx) * 3, sz_l = size_t(lx) * size_t(ly) * 3;
+  for (int z = 0; z < gz; ++z)
+    for (int y = 0; y < gy; ++y)
+      for (int x = 0; x < gx; ++x) {
+        if (empty[(size_t(z) * gy + size_t(y)) * gx + size_t(x)]) continue;
+        double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300, t_lo = 1e300, t_hi = -1e300;
+        const double* p0 = cov.lattice.data() + size_t(z) * sz_l + size_t(y) * sy_l + size_t(x) * 3;
         for (int k = 0; k < 8; ++k) {
-          const Vec3 p{k & 1 ? box_hi.x : box_lo.x, k & 2 ? box_hi.y : box_lo.y, k & 4 ? box_hi.z : box_lo.z};
-          const Vec3 v = p - cam.position;
-          // (l, sx', sy') = M^-1 v with M = [fw rt up]: rows of the inverse are c0, c1, c2 / det.
-          const double l = dot(v, c0) / det, a1 = dot(v, c1) / det, a2 = dot(v, c2) / det;
-          double sx = a1, sy = a2, t = l;
-          if (!cam.ortho) {
-            if (!(l > 1e-9)) return false;
-            sx = a1 / l, sy = a2 / l;
-            t = length(v);
-          }
-          const double px = (sx / he / aspect + 1.0) * 0.5 * W - 0.5;
-          const double py = (1.0 - sy / he) * 0.5 * H - 0.5;
-          lo_x = std::min(lo_x, px), hi_x = std::max(hi_x, px);
-          lo_y = std::min(lo_y, py), hi_y = std::max(hi_y, py);
-          t_lo = std::min(t_lo, t), t_hi = std::max(t_hi, t);
+          const double* p = p0 + (k & 1 ? 3 : 0) + (k & 2 ? sy_l : 0) + (k & 4 ? sz_l : 0);
+          if (std::isnan(p[0])) return false;
+          lo_x = std::min(lo_x, p[0]), hi_x = std::max(hi_x, p[0]);
+          lo_y = std::min(lo_y, p[1]), hi_y = std::max(hi_y, p[1]);
+          t_lo = std::min(t_lo, p[2]), t_hi = std::max(t_hi, p[2]);
         }
         if (!cam.ortho) {  // the nearest point of the box need not be a corner
+          const int g0[3] = {x, y, z};
           Vec3 q;
-          for (int a = 0; a < 3; ++a) q[a] = std::clamp(cam.position[a], box_lo[a], box_hi[a]);
+          for (int a = 0; a < 3; ++a) {
+            const double lo = c.box_min[a] + g0[a] * b * c.spacing[a], hi = c.box_min[a] + (g0[a] + 1) * b * c.spacing[a];
+            q[a] = std::clamp(cam.position[a], lo, hi);
+          }
           t_lo = length(q - cam.position);
         }
         if (!(hi_x >= -1.0 && lo_x <= W && hi_y >= -1.0 && lo_y <= H)) continue;
@@ -384,7 +452,7 @@ bool ess_coverage(const KernelContext& c, std::vector<float>& cov) {
         const int by1 = std::min(bh - 1, int(std::floor((hi_y + 1.0) / kCoverageBlock)));
         for (int by = by0; by <= by1; ++by)
           for (int bx = bx0; bx <= bx1; ++bx) {
-            float* e = &cov[(size_t(by) * bw + bx) * 2];
+            float* e = &cov.ranges[(size_t(by) * bw + bx) * 2];
             e[0] = std::min(e[0], tl), e[1] = std::max(e[1], th);
           }
       }
@@ -427,6 +495,7 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
     c.box_min[a] = -0.5 * ext[a];
   }
   c.step = c.tables->step;
+  make_ray_frame(c);
   c.ert = opts.ert;
   c.threshold = opts.threshold_skip ? c.tables->threshold_coord : -1.0f;
   c.table_top = float(c.tables->size - 1);
@@ -451,8 +520,9 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
 
   if (out.width != opts.width || out.height != opts.height) out.resize(opts.width, opts.height);
   if (c.ess && kernel != tile_scalar && kernel != tile_reference && ess_coverage(c, coverage_)) {
-    c.coverage = coverage_.data();
+    c.coverage = coverage_.ranges.data();
     c.coverage_w = (opts.width + kCoverageBlock - 1) / kCoverageBlock;
+    c.coverage_walk = coverage_.cell != c.ess->cell;
   }
   const int tiles_x = (opts.width + kTileSize - 1) / kTileSize;
   const int tiles_y = (opts.height + kTileSize - 1) / kTileSize;

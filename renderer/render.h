@@ -79,6 +79,15 @@ struct CancelToken {
   bool cancelled() const { return generation && generation->load(std::memory_order_relaxed) != expected; }
 };
 
+// The ESS screen coverage of a frame (kernel.h, ess_coverage()): ranges holds {t_min, t_max}
+// per block of kCoverageBlock^2 pixels, row-major, ceil(width / kCoverageBlock) blocks per
+// row; cell is the edge (voxels) of the macrocells it was projected from; lattice is scratch.
+struct Coverage {
+  std::vector<float> ranges;
+  int cell = 0;
+  std::vector<double> lattice;
+};
+
 class Renderer {
  public:
   // threads = 0: one per hardware thread.
@@ -97,7 +106,7 @@ class Renderer {
   };
   ThreadPool pool_;
   std::vector<Slot> slots_;         // reused: no allocation per frame
-  std::vector<float> coverage_;     // ESS screen coverage of the current frame (kernel.h)
+  Coverage coverage_;               // ESS screen coverage of the current frame
 };
 
 // One-shot convenience (a temporary pool).

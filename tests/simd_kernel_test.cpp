@@ -285,8 +285,10 @@ TEST(SimdEssCoverage, BlockRangesHoldEveryCellTheirRaysCross) {
     c.camera = orbit_camera(o, vol.bounding_radius());
     c.opts.width = 61, c.opts.height = 47;
     for (int a = 0; a < 3; ++a) c.spacing[a] = vol.spacing[a], c.box_min[a] = -0.5 * vol.extent()[a];
-    std::vector<float> cov;
-    ASSERT_TRUE(ess_coverage(c, cov));
+    Coverage coverage;
+    ASSERT_TRUE(ess_coverage(c, coverage));
+    ASSERT_EQ(coverage.cell, m.cell) << "projected from the map's own cells";
+    const std::vector<float>& cov = coverage.ranges;
     const int bw = (c.opts.width + kCoverageBlock - 1) / kCoverageBlock;
     for (int py = 0; py < c.opts.height; ++py)
       for (int px = 0; px < c.opts.width; ++px) {

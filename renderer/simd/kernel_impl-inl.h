@@ -203,17 +203,15 @@ inline F one_minus_exp_neg_v(F x) {
 
 // [SECTION] Ray set-up without ESS, W lanes at once
 
-// setup_ray() for a packet: the same double operations in the same order as
-// Camera::ray, intersect_box and setup_ray, so the float results are bit-identical, but on
-// W/2 double lanes at a time (the scalar set-up, with ~10 double divisions per ray, cost as
-// much as the whole ray march).
-// Each lane's pixel offset within its packet, as doubles.
+// setup_ray() for a packet: the float operations of kernel.h's RayFrame and setup_ray in the
+// same order, so every lane's ray is bit-identical to the scalar one.
+// Each lane's pixel offset within its packet.
 struct LaneOffsets {
-  alignas(64) double v[W];
+  alignas(64) float v[W];
 };
 constexpr LaneOffsets lane_offsets(bool y) {
   LaneOffsets o{};
-  for (int l = 0; l < W; ++l) o.v[l] = y ? l / kPacketW : l % kPacketW;
+  for (int l = 0; l < W; ++l) o.v[l] = float(y ? l / kPacketW : l % kPacketW);
   return o;
 }
 inline constexpr LaneOffsets kLaneDx = lane_offsets(false), kLaneDy = lane_offsets(true);
@@ -310,97 +308,59 @@ inline unsigned ess_walk(const EmptySpaceMap& m, const uint8_t* empty, const Pac
   return found;
 }
 
-// With ESS (empty != null) it also walks the macrocells the way ess_spans() does (the same
-// double operations, lanes in lockstep) but keeps only the first span's start and the last
-// span's end: the kernel samples straight through between them (the segments in between are
+// With ESS (empty != null) it also walks the macrocells (ess_walk, lanes in lockstep) but keeps
+// only the first non-empty stretch's start and the last one's end: the kernel samples straight through between them (the segments in between are
 // exactly zero, so the image is the scalar one).
 template <bool Ortho>
 void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0, const Tile& tile,
                   PacketSetup& ps) {
-  static_assert(2 * WD == W, "two double halves per packet");
-  const Camera& cam = c.camera;
-  const D width = dset(c.opts.width), height = dset(c.opts.height);
-  const D aspect = dset(double(c.opts.width) / double(c.opts.height)), he = dset(cam.half_extent);
-  const D half = dset(0.5), two = dset(2.0), one = dset(1.0), zero = dset(0.0);
-  const D step = dset(c.step);
-  const D n_hi[3] = {dset(c.nx - 1), dset(c.ny - 1), dset(c.nz - 1)};
-  alignas(64) double out[10][W];  // ov0..2, dv0..2, t_in, t_out, steps, floor(steps)
-  unsigned hit_bits = 0;
-  for (int h = 0; h < 2; ++h) {
-    // Pixel coordinates from constant lane offsets: building them with scalar stores and one
-    // vector load stalled on store forwarding (a third of the set-up's time).
-    const D px = dset(double(px0)) + dload(kLaneDx.v + h * WD), py = dset(double(py0)) + dload(kLaneDy.v + h * WD);
-    const D nx = ((px + half) / width * two - one) * aspect;
-    const D ny = one - (py + half) / height * two;
-    const D sx = nx * he, sy = ny * he;
-    D o[3], d[3];
-    const Vec3 pos = cam.position, fw = cam.forward, rt = cam.right, up = cam.up;
-    if constexpr (Ortho) {
-      for (int a = 0; a < 3; ++a) {
-        o[a] = dset(pos[a]) + dset(rt[a]) * sx + dset(up[a]) * sy;
-        d[a] = dset(fw[a]);
-      }
-    } else {
-      D v[3];
-      for (int a = 0; a < 3; ++a) {
-        o[a] = dset(pos[a]);
-        v[a] = dset(fw[a]) + dset(rt[a]) * sx + dset(up[a]) * sy;
-      }
-      const D len = dsqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-      const D inv = one / len;
-      const DM pos_len = len > zero;
-      for (int a = 0; a < 3; ++a) d[a] = sel(pos_len, v[a] * inv, v[a]);
-    }
-    D ov[3], dv[3];
-    for (int a = 0; a < 3; ++a) {
-      if (c.spacing[a] == 1.0) {  // x / 1 == x exactly: skip the divisions
-        ov[a] = o[a] - dset(c.box_min[a]);
-        dv[a] = d[a];
-      } else {
-        ov[a] = (o[a] - dset(c.box_min[a])) / dset(c.spacing[a]);
-        dv[a] = d[a] / dset(c.spacing[a]);
-      }
-    }
-    // intersect_box(): slab test against [0, n - 1].
-    D t_in = zero, t_out = dset(__builtin_inf());
-    DM miss = zero > one;  // all false
-    for (int a = 0; a < 3; ++a) {
-      const DM flat = dabs(dv[a]) < dset(1e-300);
-      const D inv = one / dv[a];
-      const D t1 = (zero - ov[a]) * inv, t2 = (n_hi[a] - ov[a]) * inv;
-      const DM swap = t1 > t2;
-      const D lo = sel(swap, t2, t1), hi = sel(swap, t1, t2);
-      miss = miss | (flat & ((ov[a] < zero) | (ov[a] > n_hi[a])));
-      const D ni = sel(t_in < lo, lo, t_in), no = sel(hi < t_out, hi, t_out);
-      t_in = sel(flat, t_in, ni), t_out = sel(flat, t_out, no);
-    }
-    const DM hit = andnot(miss, t_out > t_in);
-    hit_bits |= dbits(hit) << (h * WD);
-    const D steps = (t_out - t_in) / step;
-    for (int a = 0; a < 3; ++a) dstore(out[a] + h * WD, ov[a]), dstore(out[3 + a] + h * WD, dv[a]);
-    dstore(out[6] + h * WD, t_in), dstore(out[7] + h * WD, t_out);
-    dstore(out[8] + h * WD, steps), dstore(out[9] + h * WD, dfloor(steps));
+  const RayFrame& f = c.rays;
+  const F zero = fset(0.0f), one = fset(1.0f);
+  // Pixel coordinates from constant lane offsets: building them with scalar stores and one
+  // vector load stalled on store forwarding.
+  const F px = fset(float(px0)) + fload(kLaneDx.v), py = fset(float(py0)) + fload(kLaneDy.v);
+  F o[3], d[3];
+  if constexpr (Ortho) {
+    for (int a = 0; a < 3; ++a) o[a] = (fset(f.a[a]) + px * fset(f.b[a])) + py * fset(f.c[a]), d[a] = fset(f.dir[a]);
+  } else {
+    F v[3];
+    for (int a = 0; a < 3; ++a) v[a] = (fset(f.a[a]) + px * fset(f.b[a])) + py * fset(f.c[a]);
+    const F inv_len = one / vsqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int a = 0; a < 3; ++a) o[a] = fset(f.o[a]), d[a] = v[a] * inv_len * fset(f.inv_spacing[a]);
+  }
+  // The slab test against [0, n - 1].
+  F t_in = zero, t_out = fset(__builtin_inff());
+  M miss = zero < zero;  // none
+  for (int a = 0; a < 3; ++a) {
+    const F hi_a = fset(f.hi[a]);
+    const M flat = vabs(d[a]) < fset(1e-30f);
+    const F inv = one / d[a];
+    const F t1 = (zero - o[a]) * inv, t2 = (hi_a - o[a]) * inv;
+    const M swap = t2 < t1;
+    const F lo = sel(swap, t2, t1), hi = sel(swap, t1, t2);
+    miss = miss | (flat & ((o[a] < zero) | (hi_a < o[a])));
+    const F ni = sel(t_in < lo, lo, t_in), no = sel(hi < t_out, hi, t_out);
+    t_in = sel(flat, t_in, ni), t_out = sel(flat, t_out, no);
   }
   // Lanes outside the tile do not exist.
   unsigned inside = 0;
   for (int l = 0; l < W; ++l)
     inside |= (px0 + l % kPacketW < tile.x1 && py0 + l / kPacketW < tile.y1) ? 1u << l : 0u;
-  ps.live = hit_bits & inside;
-  auto f2 = [&](int i) { return to_f2(dload(out[i]), dload(out[i] + WD)); };
-  fstore(ps.ox, f2(0)), fstore(ps.oy, f2(1)), fstore(ps.oz, f2(2));
-  fstore(ps.dx, f2(3)), fstore(ps.dy, f2(4)), fstore(ps.dz, f2(5));
-  fstore(ps.t0, f2(6)), fstore(ps.t_tail, f2(7));
+  ps.live = bits(andnot(miss, t_in < t_out)) & inside;
   const M live = from_bits(ps.live);
-  const F fzero = fset(0.0f);
-  fstore(ps.nominal, sel(live, f2(8), fzero));
-  const I k_full = trunc_i2(dload(out[9]), dload(out[9] + WD));
-  // tail = float(steps - k_full), dropped below 1e-4 of a step.
-  const D tl_lo = dload(out[8]) - dload(out[9]), tl_hi = dload(out[8] + WD) - dload(out[9] + WD);
-  const F tail = to_f2(tl_lo, tl_hi);
-  fstore(ps.tail, sel(tail < fset(1e-4f), fzero, tail));
-  istore(ps.k_full, sel(live, k_full, iset(0)));
+  fstore(ps.ox, o[0]), fstore(ps.oy, o[1]), fstore(ps.oz, o[2]);
+  fstore(ps.dx, d[0]), fstore(ps.dy, d[1]), fstore(ps.dz, d[2]);
+  fstore(ps.t0, t_in), fstore(ps.t_tail, t_out);
+  const F steps = (t_out - t_in) / fset(c.step);
+  const F k_full = round_down(steps);
+  fstore(ps.nominal, sel(live, steps, zero));
+  // The partial last segment, dropped below 1e-4 of a step.
+  const F tail = steps - k_full;
+  fstore(ps.tail, sel(tail < fset(1e-4f), zero, tail));
+  const I kfull = sel(live, trunc_i(k_full), iset(0));
+  istore(ps.k_full, kfull);
   istore(ps.k0, iset(0));
-  istore(ps.k1, sel(live, k_full, iset(-1)));
+  istore(ps.k1, sel(live, kfull, iset(-1)));
   if (!empty || !ps.live) return;
   // The ESS coverage bounds where this packet's rays can meet a non-empty macrocell: packets it
   // clears need no walk, the others walk only that range of t.
@@ -414,7 +374,14 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
     t_lo = e[0], t_hi = e[1];
   }
   alignas(64) float t_first[W], t_last[W];
-  const unsigned found_bits = ess_walk(*c.ess, empty, ps, ps.live, t_lo, t_hi, t_first, t_last);
+  unsigned found_bits = ps.live;
+  if (c.coverage && !c.coverage_walk) {
+    // The block's range comes from the map's own cells: sample all of it. Walking each ray
+    // would shorten some rays' stretches, but measured, the walk cost more than it saved.
+    for (int l = 0; l < W; ++l) t_first[l] = std::max(t_lo, ps.t0[l]), t_last[l] = std::min(t_hi, ps.t_tail[l]);
+  } else {
+    found_bits = ess_walk(*c.ess, empty, ps, ps.live, t_lo, t_hi, t_first, t_last);
+  }
   // add_span() for the first and the last non-empty stretch: floor((ta - t_in) / d) - 1 and
   // ceil((tb - t_in) / d) + 1.
   const float step_f = c.step;

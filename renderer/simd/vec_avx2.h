@@ -34,6 +34,9 @@ inline I as_i(F a) { return {_mm256_castps_si256(a.v)}; }
 inline F as_f(I a) { return {_mm256_castsi256_ps(a.v)}; }
 inline I shl23(I a) { return {_mm256_slli_epi32(a.v, 23)}; }
 inline F round_near(F a) { return {_mm256_round_ps(a.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)}; }
+inline F round_down(F a) { return {_mm256_round_ps(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
+inline F vsqrt(F a) { return {_mm256_sqrt_ps(a.v)}; }
+inline F vabs(F a) { return {_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v)}; }
 
 inline M operator<(F a, F b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; }
 inline M operator>=(F a, F b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }

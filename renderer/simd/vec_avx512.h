@@ -33,6 +33,9 @@ inline I as_i(F a) { return {_mm512_castps_si512(a.v)}; }
 inline F as_f(I a) { return {_mm512_castsi512_ps(a.v)}; }
 inline I shl23(I a) { return {_mm512_slli_epi32(a.v, 23)}; }
 inline F round_near(F a) { return {_mm512_roundscale_ps(a.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)}; }
+inline F round_down(F a) { return {_mm512_roundscale_ps(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
+inline F vsqrt(F a) { return {_mm512_sqrt_ps(a.v)}; }
+inline F vabs(F a) { return {_mm512_abs_ps(a.v)}; }
 
 inline M operator<(F a, F b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ)}; }
 inline M operator>=(F a, F b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_GE_OQ)}; }

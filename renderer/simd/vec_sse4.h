@@ -33,6 +33,9 @@ inline I as_i(F a) { return {_mm_castps_si128(a.v)}; }
 inline F as_f(I a) { return {_mm_castsi128_ps(a.v)}; }
 inline I shl23(I a) { return {_mm_slli_epi32(a.v, 23)}; }
 inline F round_near(F a) { return {_mm_round_ps(a.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)}; }
+inline F round_down(F a) { return {_mm_round_ps(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
+inline F vsqrt(F a) { return {_mm_sqrt_ps(a.v)}; }
+inline F vabs(F a) { return {_mm_andnot_ps(_mm_set1_ps(-0.0f), a.v)}; }
 
 inline M operator<(F a, F b) { return {_mm_cmplt_ps(a.v, b.v)}; }
 inline M operator>=(F a, F b) { return {_mm_cmpge_ps(a.v, b.v)}; }
