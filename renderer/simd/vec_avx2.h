@@ -96,28 +96,3 @@ inline void rows8(const float* t, I idx, F out[8]) {
   out[2].v = _mm256_permute2f128_ps(u2, u6, 0x20), out[6].v = _mm256_permute2f128_ps(u2, u6, 0x31);
   out[3].v = _mm256_permute2f128_ps(u3, u7, 0x20), out[7].v = _mm256_permute2f128_ps(u3, u7, 0x31);
 }
-
-// Doubles for the per-packet ray set-up (two halves of W/2 lanes; exact IEEE ops like scalar).
-inline constexpr int WD = 4;
-struct D { __m256d v; };
-struct DM { __m256d v; };
-inline D dset(double x) { return {_mm256_set1_pd(x)}; }
-inline D dload(const double* p) { return {_mm256_load_pd(p)}; }
-inline void dstore(double* p, D a) { _mm256_store_pd(p, a.v); }
-inline D operator+(D a, D b) { return {_mm256_add_pd(a.v, b.v)}; }
-inline D operator-(D a, D b) { return {_mm256_sub_pd(a.v, b.v)}; }
-inline D operator*(D a, D b) { return {_mm256_mul_pd(a.v, b.v)}; }
-inline D operator/(D a, D b) { return {_mm256_div_pd(a.v, b.v)}; }
-inline D dsqrt(D a) { return {_mm256_sqrt_pd(a.v)}; }
-inline D dabs(D a) { return {_mm256_andnot_pd(_mm256_set1_pd(-0.0), a.v)}; }
-inline D dfloor(D a) { return {_mm256_round_pd(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
-inline DM operator<(D a, D b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
-inline DM operator>(D a, D b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
-inline DM operator&(DM a, DM b) { return {_mm256_and_pd(a.v, b.v)}; }
-inline DM operator|(DM a, DM b) { return {_mm256_or_pd(a.v, b.v)}; }
-inline DM andnot(DM a, DM b) { return {_mm256_andnot_pd(a.v, b.v)}; }
-inline D sel(DM m, D a, D b) { return {_mm256_blendv_pd(b.v, a.v, m.v)}; }
-inline unsigned dbits(DM m) { return unsigned(_mm256_movemask_pd(m.v)); }
-inline F to_f2(D lo, D hi) { return {_mm256_set_m128(_mm256_cvtpd_ps(hi.v), _mm256_cvtpd_ps(lo.v))}; }
-inline I trunc_i2(D lo, D hi) { return {_mm256_set_m128i(_mm256_cvttpd_epi32(hi.v), _mm256_cvttpd_epi32(lo.v))}; }
-

@@ -105,32 +105,3 @@ inline void rows8(const float* t, I idx, F out[8]) {
   out[2].v = _mm512_permutex2var_ps(u2, lo, u6), out[6].v = _mm512_permutex2var_ps(u2, hi, u6);
   out[3].v = _mm512_permutex2var_ps(u3, lo, u7), out[7].v = _mm512_permutex2var_ps(u3, hi, u7);
 }
-
-// Doubles for the per-packet ray set-up (two halves of W/2 lanes; exact IEEE ops like scalar).
-inline constexpr int WD = 8;
-struct D { __m512d v; };
-struct DM { __mmask8 v; };
-inline D dset(double x) { return {_mm512_set1_pd(x)}; }
-inline D dload(const double* p) { return {_mm512_load_pd(p)}; }
-inline void dstore(double* p, D a) { _mm512_store_pd(p, a.v); }
-inline D operator+(D a, D b) { return {_mm512_add_pd(a.v, b.v)}; }
-inline D operator-(D a, D b) { return {_mm512_sub_pd(a.v, b.v)}; }
-inline D operator*(D a, D b) { return {_mm512_mul_pd(a.v, b.v)}; }
-inline D operator/(D a, D b) { return {_mm512_div_pd(a.v, b.v)}; }
-inline D dsqrt(D a) { return {_mm512_sqrt_pd(a.v)}; }
-inline D dabs(D a) { return {_mm512_abs_pd(a.v)}; }
-inline D dfloor(D a) { return {_mm512_roundscale_pd(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
-inline DM operator<(D a, D b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
-inline DM operator>(D a, D b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)}; }
-inline DM operator&(DM a, DM b) { return {__mmask8(a.v & b.v)}; }
-inline DM operator|(DM a, DM b) { return {__mmask8(a.v | b.v)}; }
-inline DM andnot(DM a, DM b) { return {__mmask8(~a.v & b.v)}; }
-inline D sel(DM m, D a, D b) { return {_mm512_mask_blend_pd(m.v, b.v, a.v)}; }
-inline unsigned dbits(DM m) { return m.v; }
-inline F to_f2(D lo, D hi) {
-  return {_mm512_insertf32x8(_mm512_castps256_ps512(_mm512_cvtpd_ps(lo.v)), _mm512_cvtpd_ps(hi.v), 1)};
-}
-inline I trunc_i2(D lo, D hi) {
-  return {_mm512_inserti64x4(_mm512_castsi256_si512(_mm512_cvttpd_epi32(lo.v)), _mm512_cvttpd_epi32(hi.v), 1)};
-}
-

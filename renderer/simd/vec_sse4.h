@@ -88,28 +88,3 @@ inline void rows8(const float* t, I idx, F out[8]) {
   out[0].v = a0, out[1].v = a1, out[2].v = a2, out[3].v = a3;
   out[4].v = b0, out[5].v = b1, out[6].v = b2, out[7].v = b3;
 }
-
-// Doubles for the per-packet ray set-up (two halves of W/2 lanes; exact IEEE ops like scalar).
-inline constexpr int WD = 2;
-struct D { __m128d v; };
-struct DM { __m128d v; };
-inline D dset(double x) { return {_mm_set1_pd(x)}; }
-inline D dload(const double* p) { return {_mm_load_pd(p)}; }
-inline void dstore(double* p, D a) { _mm_store_pd(p, a.v); }
-inline D operator+(D a, D b) { return {_mm_add_pd(a.v, b.v)}; }
-inline D operator-(D a, D b) { return {_mm_sub_pd(a.v, b.v)}; }
-inline D operator*(D a, D b) { return {_mm_mul_pd(a.v, b.v)}; }
-inline D operator/(D a, D b) { return {_mm_div_pd(a.v, b.v)}; }
-inline D dsqrt(D a) { return {_mm_sqrt_pd(a.v)}; }
-inline D dabs(D a) { return {_mm_andnot_pd(_mm_set1_pd(-0.0), a.v)}; }
-inline D dfloor(D a) { return {_mm_round_pd(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
-inline DM operator<(D a, D b) { return {_mm_cmplt_pd(a.v, b.v)}; }
-inline DM operator>(D a, D b) { return {_mm_cmpgt_pd(a.v, b.v)}; }
-inline DM operator&(DM a, DM b) { return {_mm_and_pd(a.v, b.v)}; }
-inline DM operator|(DM a, DM b) { return {_mm_or_pd(a.v, b.v)}; }
-inline DM andnot(DM a, DM b) { return {_mm_andnot_pd(a.v, b.v)}; }
-inline D sel(DM m, D a, D b) { return {_mm_blendv_pd(b.v, a.v, m.v)}; }
-inline unsigned dbits(DM m) { return unsigned(_mm_movemask_pd(m.v)); }
-inline F to_f2(D lo, D hi) { return {_mm_movelh_ps(_mm_cvtpd_ps(lo.v), _mm_cvtpd_ps(hi.v))}; }
-inline I trunc_i2(D lo, D hi) { return {_mm_unpacklo_epi64(_mm_cvttpd_epi32(lo.v), _mm_cvttpd_epi32(hi.v))}; }
-
