@@ -398,7 +398,12 @@ bool ess_coverage(const KernelContext& c, Coverage& cov) {
   const Vec3 c0 = cross(r, u), c1 = cross(u, f), c2 = cross(f, r);
   const double det = dot(f, c0);
   if (!(std::abs(det) > 1e-9) || !(cam.half_extent > 0)) return false;
+  // Rows of M^-1 for M = [fw rt up] (columns): (l, sx', sy') = M^-1 v for v = P - pos; pixel
+  // x = sx / (he aspect) * W/2 + W/2 - 1/2 with sx = sx' / l (perspective) or sx' (ortho), pixel
+  // y likewise. The scales are folded into the rows, so a point costs one division.
   const double aspect = double(W) / double(H), he = cam.half_extent;
+  const Vec3 r_l = c0 * (1.0 / det), r_x = c1 * (0.5 * W / (he * aspect * det)), r_y = c2 * (-0.5 * H / (he * det));
+  const double x0 = 0.5 * W - 0.5, y0 = 0.5 * H - 0.5;
   const double b = cell;
   // Lattice point (i, j, k): pixel x, pixel y, t; NaN pixel x behind a perspective camera.
   const int lx = gx + 1, ly = gy + 1, lz = gz + 1;
@@ -410,16 +415,15 @@ bool ess_coverage(const KernelContext& c, Coverage& cov) {
         const Vec3 p{c.box_min[0] + i * b * c.spacing[0], c.box_min[1] + j * b * c.spacing[1],
                      c.box_min[2] + k * b * c.spacing[2]};
         const Vec3 v = p - cam.position;
-        // (l, sx', sy') = M^-1 v with M = [fw rt up]: rows of the inverse are c0, c1, c2 / det.
-        const double l = dot(v, c0) / det, a1 = dot(v, c1) / det, a2 = dot(v, c2) / det;
-        double sx = a1, sy = a2, t = l;
-        if (!cam.ortho) {
-          sx = a1 / l, sy = a2 / l;
-          t = length(v);
+        const double l = dot(v, r_l), ax = dot(v, r_x), ay = dot(v, r_y);
+        if (cam.ortho) {
+          lat[0] = ax + x0, lat[1] = ay + y0, lat[2] = l;
+        } else {
+          const double inv_l = 1.0 / l;
+          lat[0] = l > 1e-9 ? ax * inv_l + x0 : std::nan("");
+          lat[1] = ay * inv_l + y0;
+          lat[2] = length(v);
         }
-        lat[0] = cam.ortho || l > 1e-9 ? (sx / he / aspect + 1.0) * 0.5 * W - 0.5 : std::nan("");
-        lat[1] = (1.0 - sy / he) * 0.5 * H - 0.5;
-        lat[2] = t;
       }
   const size_t sy_l = size_t(lx) * 3, sz_l = size_t(lx) * size_t(ly) * 3;
   for (int z = 0; z < gz; ++z)
