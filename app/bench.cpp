@@ -335,6 +335,7 @@ class Timer {
     for (int rep = 0; rep < reps; ++rep)
       for (auto& v : vs) {
         RenderOptions o = options(v);
+        o.nominal = false;  // counted in quality_pass(); the timed frames render only
         for (auto& cam : s_.cameras) {
           auto t = Clock::now();
           r_.render(*v.scene, cam, o, frame_, nullptr);

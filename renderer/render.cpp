@@ -551,7 +551,7 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
   stats.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
   for (auto& sl : slots) {
     stats.samples += sl.samples;
-    stats.nominal_samples += sl.nominal;
+    if (opts.nominal) stats.nominal_samples += sl.nominal;
     stats.cancelled = stats.cancelled || sl.cancelled;
   }
   return stats;

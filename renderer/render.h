@@ -50,6 +50,9 @@ struct RenderOptions {
   Isa isa = Isa::automatic;
   Layout layout = Layout::plain;
   double reference_step = 1.0 / 32;  // `reference`: sub-step in grid units
+  // Count stats.nominal_samples (0 when off). It needs every ray's box intersection, which
+  // packets that ESS clears as a whole need for nothing else: off, they are not set up at all.
+  bool nominal = true;
 };
 
 // Premultiplied colour and opacity (= 1 - translucency) per pixel, row 0 at the top.

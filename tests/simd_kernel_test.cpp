@@ -127,8 +127,10 @@ struct Rendered {
   RenderStats stats;
 };
 
-Rendered render(Renderer& r, const Scene& scene, const Case& k, Method m, Isa isa, bool ess, Layout layout) {
+Rendered render(Renderer& r, const Scene& scene, const Case& k, Method m, Isa isa, bool ess, Layout layout,
+                bool nominal = true) {
   RenderOptions o;
+  o.nominal = nominal;
   o.method = m;
   o.width = k.width, o.height = k.height;
   o.ert = k.ert;
@@ -245,6 +247,13 @@ TEST(SimdEssCoverage, OffCentreBlobsMatchWithoutEss) {
       Rendered ref = render(r, scene, k, Method::preint, Isa::scalar, true, Layout::plain);
       EXPECT_EQ(max_diff(on.frame, off.frame), 0.0);
       EXPECT_LE(max_diff(on.frame, ref.frame), 1e-6);
+      // Without the nominal count, the packets the coverage clears are not even set up: the
+      // same image and samples, no count.
+      Rendered uncounted = render(r, scene, k, Method::preint, isa, true, Layout::plain, false);
+      EXPECT_EQ(max_diff(on.frame, uncounted.frame), 0.0);
+      EXPECT_EQ(on.stats.samples, uncounted.stats.samples);
+      EXPECT_GT(on.stats.nominal_samples, 0.0);
+      EXPECT_EQ(uncounted.stats.nominal_samples, 0.0);
       // Not vacuous: the blobs show, and skipping took far fewer samples than marching all rays.
       double alpha_sum = 0;
       for (size_t i = 3; i < on.frame.rgba.size(); i += 4) alpha_sum += on.frame.rgba[i];

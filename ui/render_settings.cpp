@@ -39,6 +39,7 @@ RenderRequest make_render_request(std::shared_ptr<const Scene> scene, Method met
   r.options = panel;
   r.options.method = method;
   r.options.width = size.width, r.options.height = size.height;
+  r.options.nominal = false;  // the viewer shows no nominal sample count
   r.tag = tag;
   return r;
 }

@@ -308,6 +308,18 @@ inline unsigned ess_walk(const EmptySpaceMap& m, const uint8_t* empty, const Pac
   return found;
 }
 
+// The ESS coverage range of the block holding the packet at (px0, py0).
+inline const float* coverage_of(const KernelContext& c, int px0, int py0) {
+  return c.coverage + size_t((py0 / kCoverageBlock) * c.coverage_w + px0 / kCoverageBlock) * 2;
+}
+
+// Whether the ESS coverage clears the packet's block: none of its rays meets a non-empty cell.
+inline bool block_is_clear(const KernelContext& c, int px0, int py0) {
+  if (!c.coverage) return false;
+  const float* e = coverage_of(c, px0, py0);
+  return !(e[0] <= e[1]);
+}
+
 // With ESS (empty != null) it also walks the macrocells (ess_walk, lanes in lockstep) but keeps
 // only the first non-empty stretch's start and the last one's end: the kernel samples straight through between them (the segments in between are
 // exactly zero, so the image is the scalar one).
@@ -366,7 +378,7 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
   // clears need no walk, the others walk only that range of t.
   float t_lo = -__builtin_inff(), t_hi = __builtin_inff();
   if (c.coverage) {
-    const float* e = c.coverage + size_t((py0 / kCoverageBlock) * c.coverage_w + px0 / kCoverageBlock) * 2;
+    const float* e = coverage_of(c, px0, py0);
     if (!(e[0] <= e[1])) {
       ps.live = 0;
       return;
@@ -434,10 +446,12 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
 
   for (int py0 = tile.y0; py0 < tile.y1; py0 += kPacketH)
     for (int px0 = tile.x0; px0 < tile.x1; px0 += kPacketW) {
-      if (c.camera.ortho) setup_packet<true>(c, kt.empty, px0, py0, tile, ps);
+      if (!c.opts.nominal && block_is_clear(c, px0, py0)) ps.live = 0;  // no ray needs setting up
+      else if (c.camera.ortho) setup_packet<true>(c, kt.empty, px0, py0, tile, ps);
       else setup_packet<false>(c, kt.empty, px0, py0, tile, ps);
       const unsigned live = ps.live;
-      for (int l = 0; l < W; ++l) nominal += ps.nominal[l];
+      if (c.opts.nominal)
+        for (int l = 0; l < W; ++l) nominal += ps.nominal[l];
       F cr = zero, cg = zero, cb = zero, trans = one, s_prev = zero;
       if (live) {
         const F vox = fload(ps.ox), voy = fload(ps.oy), voz = fload(ps.oz);
