@@ -60,15 +60,22 @@ struct KernelContext {
   // Null: walk every ray through the whole box.
   // When the ranges come from the map's own cells (coverage_walk false), a packet samples its
   // block's whole range; otherwise (coarser cells) its rays walk the map within it.
+  // The ranges come in coverage_parts copies, coverage_stride floats apart (their union counts).
   const float* coverage = nullptr;
   int coverage_w = 0;
+  int coverage_parts = 1;
+  size_t coverage_stride = 0;
   bool coverage_walk = true;
 };
 
 inline constexpr int kCoverageBlock = 4;  // pixels; every SIMD packet lies inside one block
 
-// Fills cov (render.h) with the coverage of c (c.ess, camera, image size). False when it does
-// not apply (render.cpp).
+// The coverage of c (c.ess, camera, image size) into cov (render.h), in `parts` pieces that
+// threads compute side by side: ess_coverage_plan() picks the macrocell level and sizes cov
+// (false: no coverage), ess_coverage_part() computes piece `part` (render.cpp).
+// ess_coverage() is both, in one piece.
+bool ess_coverage_plan(const KernelContext& c, Coverage& cov, int parts);
+void ess_coverage_part(const KernelContext& c, Coverage& cov, int part);
 bool ess_coverage(const KernelContext& c, Coverage& cov);
 
 struct Tile {

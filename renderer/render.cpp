@@ -372,69 +372,89 @@ static_assert(kTileSize % kCoverageBlock == 0, "coverage blocks tile the tiles")
 // the grid, projected once each (a point is a corner of up to 8 cells).
 //
 // The grid is the finest level of the map with at most kCoverageCells non-empty cells and
-// kCoverageCells * 8 lattice points (a serial part of the frame: coarser levels bound the rays
-// less tightly but cost less). Returns false (no coverage: walk every ray) when a corner of a
-// non-empty cell is not in front of a perspective camera or the camera basis is degenerate.
-bool ess_coverage(const KernelContext& c, Coverage& cov) {
+// kCoverageCells * 8 lattice points (coarser levels bound the rays less tightly but cost less).
+// No coverage (walk every ray) when the camera basis is degenerate or a corner of the grid's box
+// is not in front of a perspective camera (the lattice lies inside that box: l is linear).
+bool ess_coverage_plan(const KernelContext& c, Coverage& cov, int parts) {
   const EmptySpaceMap& m = *c.ess;
-  int cell = m.cell, gx = m.gx, gy = m.gy, gz = m.gz;
-  const uint8_t* empty = m.empty.data();
-  size_t nonempty = size_t(gx) * size_t(gy) * size_t(gz) - m.empty_count;
-  auto points = [&] { return size_t(gx + 1) * size_t(gy + 1) * size_t(gz + 1); };
+  cov.cell = m.cell, cov.gx = m.gx, cov.gy = m.gy, cov.gz = m.gz;
+  cov.empty = m.empty.data();
+  size_t nonempty = size_t(m.gx) * size_t(m.gy) * size_t(m.gz) - m.empty_count;
+  auto points = [&] { return size_t(cov.gx + 1) * size_t(cov.gy + 1) * size_t(cov.gz + 1); };
   for (size_t l = 0; nonempty > kCoverageCells || points() > 8 * kCoverageCells; ++l) {
     if (l == m.coarse.size()) return false;
     const EmptySpaceMap::Level& lv = m.coarse[l];
-    cell = lv.cell, gx = lv.gx, gy = lv.gy, gz = lv.gz, empty = lv.empty.data(), nonempty = lv.nonempty;
+    cov.cell = lv.cell, cov.gx = lv.gx, cov.gy = lv.gy, cov.gz = lv.gz, cov.empty = lv.empty.data();
+    nonempty = lv.nonempty;
   }
-  cov.cell = cell;
   const Camera& cam = c.camera;
   const int W = c.opts.width, H = c.opts.height;
-  const int bw = (W + kCoverageBlock - 1) / kCoverageBlock, bh = (H + kCoverageBlock - 1) / kCoverageBlock;
-  cov.ranges.resize(size_t(bw) * size_t(bh) * 2);
-  for (size_t i = 0; i < cov.ranges.size(); i += 2)
-    cov.ranges[i] = std::numeric_limits<float>::infinity(), cov.ranges[i + 1] = -cov.ranges[i];
-  // Inverse of the matrix with columns fw, rt, up.
+  // Rows of M^-1 for M = [fw rt up] (columns): (l, sx', sy') = M^-1 v for v = P - pos; pixel
+  // x = sx / (he aspect) * W/2 + W/2 - 1/2 with sx = sx' / l (perspective) or sx' (ortho), pixel
+  // y likewise. The scales are folded into the rows, so a point costs one division.
   const Vec3 f = cam.forward, r = cam.right, u = cam.up;
   const Vec3 c0 = cross(r, u), c1 = cross(u, f), c2 = cross(f, r);
   const double det = dot(f, c0);
   if (!(std::abs(det) > 1e-9) || !(cam.half_extent > 0)) return false;
-  // Rows of M^-1 for M = [fw rt up] (columns): (l, sx', sy') = M^-1 v for v = P - pos; pixel
-  // x = sx / (he aspect) * W/2 + W/2 - 1/2 with sx = sx' / l (perspective) or sx' (ortho), pixel
-  // y likewise. The scales are folded into the rows, so a point costs one division.
   const double aspect = double(W) / double(H), he = cam.half_extent;
-  const Vec3 r_l = c0 * (1.0 / det), r_x = c1 * (0.5 * W / (he * aspect * det)), r_y = c2 * (-0.5 * H / (he * det));
-  const double x0 = 0.5 * W - 0.5, y0 = 0.5 * H - 0.5;
-  const double b = cell;
-  // Lattice point (i, j, k): pixel x, pixel y, t; NaN pixel x behind a perspective camera.
-  const int lx = gx + 1, ly = gy + 1, lz = gz + 1;
-  cov.lattice.resize(points() * 3);
-  double* lat = cov.lattice.data();
-  for (int k = 0; k < lz; ++k)
+  cov.r_l = c0 * (1.0 / det);
+  cov.r_x = c1 * (0.5 * W / (he * aspect * det));
+  cov.r_y = c2 * (-0.5 * H / (he * det));
+  cov.x0 = 0.5 * W - 0.5, cov.y0 = 0.5 * H - 0.5;
+  if (!cam.ortho)
+    for (int k = 0; k < 8; ++k) {
+      const int g[3] = {k & 1 ? cov.gx : 0, k & 2 ? cov.gy : 0, k & 4 ? cov.gz : 0};
+      Vec3 p;
+      for (int a = 0; a < 3; ++a) p[a] = c.box_min[a] + g[a] * double(cov.cell) * c.spacing[a];
+      if (!(dot(p - cam.position, cov.r_l) > 1e-9)) return false;
+    }
+  cov.bw = (W + kCoverageBlock - 1) / kCoverageBlock, cov.bh = (H + kCoverageBlock - 1) / kCoverageBlock;
+  cov.parts = std::max(1, parts);
+  cov.ranges.resize(size_t(cov.parts) * size_t(cov.bw) * size_t(cov.bh) * 2);
+  if (cov.lattice.size() < size_t(cov.parts)) cov.lattice.resize(size_t(cov.parts));
+  return true;
+}
+
+// Part p of the coverage: the cells of z slabs [gz p / parts, gz (p + 1) / parts), from its own
+// lattice points, into its own copy of the block ranges.
+void ess_coverage_part(const KernelContext& c, Coverage& cov, int part) {
+  const Camera& cam = c.camera;
+  const int W = c.opts.width, H = c.opts.height, bw = cov.bw, bh = cov.bh;
+  float* ranges = cov.ranges.data() + size_t(part) * size_t(bw) * size_t(bh) * 2;
+  for (size_t i = 0; i < size_t(bw) * size_t(bh) * 2; i += 2)
+    ranges[i] = std::numeric_limits<float>::infinity(), ranges[i + 1] = -std::numeric_limits<float>::infinity();
+  const int gx = cov.gx, gy = cov.gy;
+  const int z0 = int(int64_t(cov.gz) * part / cov.parts), z1 = int(int64_t(cov.gz) * (part + 1) / cov.parts);
+  if (z1 <= z0) return;
+  const double b = cov.cell;
+  // Lattice point (i, j, k) for k in [z0, z1]: pixel x, pixel y, t.
+  const int lx = gx + 1, ly = gy + 1;
+  std::vector<double>& lattice = cov.lattice[size_t(part)];
+  lattice.resize(size_t(z1 - z0 + 1) * size_t(ly) * size_t(lx) * 3);
+  double* lat = lattice.data();
+  for (int k = z0; k <= z1; ++k)
     for (int j = 0; j < ly; ++j)
       for (int i = 0; i < lx; ++i, lat += 3) {
         const Vec3 p{c.box_min[0] + i * b * c.spacing[0], c.box_min[1] + j * b * c.spacing[1],
                      c.box_min[2] + k * b * c.spacing[2]};
         const Vec3 v = p - cam.position;
-        const double l = dot(v, r_l), ax = dot(v, r_x), ay = dot(v, r_y);
+        const double l = dot(v, cov.r_l), ax = dot(v, cov.r_x), ay = dot(v, cov.r_y);
         if (cam.ortho) {
-          lat[0] = ax + x0, lat[1] = ay + y0, lat[2] = l;
-        } else {
+          lat[0] = ax + cov.x0, lat[1] = ay + cov.y0, lat[2] = l;
+        } else {  // l > 0: ess_coverage_plan() checked the grid's box
           const double inv_l = 1.0 / l;
-          lat[0] = l > 1e-9 ? ax * inv_l + x0 : std::nan("");
-          lat[1] = ay * inv_l + y0;
-          lat[2] = length(v);
+          lat[0] = ax * inv_l + cov.x0, lat[1] = ay * inv_l + cov.y0, lat[2] = length(v);
         }
       }
   const size_t sy_l = size_t(lx) * 3, sz_l = size_t(lx) * size_t(ly) * 3;
-  for (int z = 0; z < gz; ++z)
+  for (int z = z0; z < z1; ++z)
     for (int y = 0; y < gy; ++y)
       for (int x = 0; x < gx; ++x) {
-        if (empty[(size_t(z) * gy + size_t(y)) * gx + size_t(x)]) continue;
+        if (cov.empty[(size_t(z) * gy + size_t(y)) * gx + size_t(x)]) continue;
         double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300, t_lo = 1e300, t_hi = -1e300;
-        const double* p0 = cov.lattice.data() + size_t(z) * sz_l + size_t(y) * sy_l + size_t(x) * 3;
+        const double* p0 = lattice.data() + size_t(z - z0) * sz_l + size_t(y) * sy_l + size_t(x) * 3;
         for (int k = 0; k < 8; ++k) {
           const double* p = p0 + (k & 1 ? 3 : 0) + (k & 2 ? sy_l : 0) + (k & 4 ? sz_l : 0);
-          if (std::isnan(p[0])) return false;
           lo_x = std::min(lo_x, p[0]), hi_x = std::max(hi_x, p[0]);
           lo_y = std::min(lo_y, p[1]), hi_y = std::max(hi_y, p[1]);
           t_lo = std::min(t_lo, p[2]), t_hi = std::max(t_hi, p[2]);
@@ -456,10 +476,15 @@ bool ess_coverage(const KernelContext& c, Coverage& cov) {
         const int by1 = std::min(bh - 1, int(std::floor((hi_y + 1.0) / kCoverageBlock)));
         for (int by = by0; by <= by1; ++by)
           for (int bx = bx0; bx <= bx1; ++bx) {
-            float* e = &cov.ranges[(size_t(by) * bw + bx) * 2];
+            float* e = &ranges[(size_t(by) * bw + bx) * 2];
             e[0] = std::min(e[0], tl), e[1] = std::max(e[1], th);
           }
       }
+}
+
+bool ess_coverage(const KernelContext& c, Coverage& cov) {
+  if (!ess_coverage_plan(c, cov, 1)) return false;
+  ess_coverage_part(c, cov, 0);
   return true;
 }
 
@@ -523,14 +548,20 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
   }
 
   if (out.width != opts.width || out.height != opts.height) out.resize(opts.width, opts.height);
-  if (c.ess && kernel != tile_scalar && kernel != tile_reference && ess_coverage(c, coverage_)) {
-    c.coverage = coverage_.ranges.data();
-    c.coverage_w = (opts.width + kCoverageBlock - 1) / kCoverageBlock;
-    c.coverage_walk = coverage_.cell != c.ess->cell;
-  }
   const int tiles_x = (opts.width + kTileSize - 1) / kTileSize;
   const int tiles_y = (opts.height + kTileSize - 1) / kTileSize;
   const int threads = opts.threads > 0 ? std::min(opts.threads, pool_.max_threads()) : pool_.max_threads();
+  // The ESS coverage is the frame's first phase, one part per thread.
+  int coverage_parts = 0;
+  if (c.ess && kernel != tile_scalar && kernel != tile_reference && ess_coverage_plan(c, coverage_, threads)) {
+    coverage_parts = coverage_.parts;
+    c.coverage = coverage_.ranges.data();
+    c.coverage_w = coverage_.bw;
+    c.coverage_parts = coverage_.parts;
+    c.coverage_stride = size_t(coverage_.bw) * size_t(coverage_.bh) * 2;
+    c.coverage_walk = coverage_.cell != c.ess->cell;
+  }
+  const ThreadPool::Fn coverage_part = [&](int part, int) { ess_coverage_part(c, coverage_, part); };
   slots_.assign(size_t(threads), Slot{});
   std::vector<Slot>& slots = slots_;
   float* pixels = out.rgba.data();
@@ -547,7 +578,7 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
     TileStats ts;
     kernel(c, t, pixels, ts);
     sl.samples += ts.samples, sl.nominal += ts.nominal;
-  });
+  }, coverage_parts, &coverage_part);
   stats.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
   for (auto& sl : slots) {
     stats.samples += sl.samples;

@@ -82,13 +82,18 @@ struct CancelToken {
   bool cancelled() const { return generation && generation->load(std::memory_order_relaxed) != expected; }
 };
 
-// The ESS screen coverage of a frame (kernel.h, ess_coverage()): ranges holds {t_min, t_max}
-// per block of kCoverageBlock^2 pixels, row-major, ceil(width / kCoverageBlock) blocks per
-// row; cell is the edge (voxels) of the macrocells it was projected from; lattice is scratch.
+// The ESS screen coverage of a frame (kernel.h, ess_coverage_plan() and _part()): ranges holds
+// `parts` copies (one per part, the kernels take their union) of {t_min, t_max} per block of
+// kCoverageBlock^2 pixels, row-major, bw x bh blocks; cell and gx, gy, gz, empty are the
+// macrocell level it is projected from; the rest is per-frame set-up and scratch.
 struct Coverage {
   std::vector<float> ranges;
-  int cell = 0;
-  std::vector<double> lattice;
+  int parts = 0, bw = 0, bh = 0;
+  int cell = 0, gx = 0, gy = 0, gz = 0;
+  const uint8_t* empty = nullptr;
+  Vec3 r_l, r_x, r_y;
+  double x0 = 0, y0 = 0;
+  std::vector<std::vector<double>> lattice;  // per part
 };
 
 class Renderer {

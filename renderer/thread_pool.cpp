@@ -58,7 +58,25 @@ bool ThreadPool::steal(int& index) {
   }
 }
 
+void ThreadPool::run_prologue(int slot) {
+  for (int p; (p = next_part_.fetch_add(1, std::memory_order_relaxed)) < parts_;) {
+    (*prologue_)(p, slot);
+    parts_done_.fetch_add(1, std::memory_order_release);
+  }
+  // The parts still running are short (a frame's first phase): spin rather than sleep.
+  for (int spins = 0; parts_done_.load(std::memory_order_acquire) < parts_; ++spins) {
+    if (spins < 4096) {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    } else {
+      std::this_thread::yield();
+    }
+  }
+}
+
 void ThreadPool::work(int slot) {
+  if (parts_ > 0) run_prologue(slot);
   int i = 0;
   while (take_own(slot, i) || steal(i)) (*fn_)(i, slot);
 }
@@ -79,19 +97,25 @@ void ThreadPool::worker_main(int slot) {
   }
 }
 
-void ThreadPool::run(int count, int threads, const std::function<void(int, int)>& fn) {
-  if (count <= 0) return;
+void ThreadPool::run(int count, int threads, const Fn& fn, int parts, const Fn* prologue) {
+  if (!prologue) parts = 0;
+  if (count <= 0 && parts <= 0) return;
   std::lock_guard run_lock(run_mutex_);
   if (threads <= 0) threads = max_threads();
   threads = std::clamp(threads, 1, max_threads());
-  int helpers = std::min(threads - 1, count - 1);
+  int helpers = std::min(threads - 1, std::max(count, parts) - 1);
   if (helpers == 0) {
+    for (int p = 0; p < parts; ++p) (*prologue)(p, 0);
     for (int i = 0; i < count; ++i) fn(i, 0);
     return;
   }
   {
     std::lock_guard lock(mutex_);
     fn_ = &fn;
+    prologue_ = prologue;
+    parts_ = parts;
+    next_part_.store(0, std::memory_order_relaxed);
+    parts_done_.store(0, std::memory_order_relaxed);
     threads_ = helpers + 1;
     for (int s = 0; s < threads_; ++s) {
       const uint64_t front = uint64_t(count) * uint64_t(s) / uint64_t(threads_);
@@ -106,7 +130,8 @@ void ThreadPool::run(int count, int threads, const std::function<void(int, int)>
   work(0);
   std::unique_lock lock(mutex_);
   done_.wait(lock, [&] { return pending_ == 0; });
-  fn_ = nullptr;
+  fn_ = prologue_ = nullptr;
+  parts_ = 0;
 }
 
 }  // namespace tauview

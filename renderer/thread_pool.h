@@ -29,9 +29,12 @@ class ThreadPool {
 
   // Total threads run() may use (workers + the caller).
   int max_threads() const { return int(workers_.size()) + 1; }
+  using Fn = std::function<void(int, int)>;
   // fn(index, thread_slot) for every index in [0, count), on at most `threads` threads
-  // (0 = all); thread_slot is in [0, threads).
-  void run(int count, int threads, const std::function<void(int, int)>& fn);
+  // (0 = all); thread_slot is in [0, threads). With a prologue, the same threads first run
+  // prologue(part, thread_slot) for every part in [0, parts) (handed out one at a time) and
+  // start on fn only when every part is done: a parallel first phase without a second wake-up.
+  void run(int count, int threads, const Fn& fn, int parts = 0, const Fn* prologue = nullptr);
 
   static int hardware_threads();
 
@@ -44,6 +47,7 @@ class ThreadPool {
 
   void worker_main(int slot);
   void work(int slot);
+  void run_prologue(int slot);
   bool take_own(int slot, int& index);
   bool steal(int& index);
 
@@ -54,7 +58,10 @@ class ThreadPool {
   uint64_t generation_ = 0;
   bool stop_ = false;
   // Current job (valid while a generation runs).
-  const std::function<void(int, int)>* fn_ = nullptr;
+  const Fn* fn_ = nullptr;
+  const Fn* prologue_ = nullptr;
+  int parts_ = 0;
+  std::atomic<int> next_part_{0}, parts_done_{0};
   int threads_ = 0;         // slots taking part in the current job
   int active_workers_ = 0;  // workers taking part in the current job
   int pending_ = 0;         // workers that have not finished the current job

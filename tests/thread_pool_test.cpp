@@ -72,5 +72,29 @@ TEST(ThreadPool, RunsBackToBackJobs) {
   EXPECT_EQ(sum.load(), 500L * 21);
 }
 
+TEST(ThreadPool, EveryProloguePartFinishesBeforeTheFirstIndex) {
+  ThreadPool pool(2);
+  for (int threads : {1, 2, 3})
+    for (int parts : {1, 2, 5}) {
+      std::vector<std::atomic<int>> part_hits(static_cast<size_t>(parts));
+      std::atomic<int> parts_done{0}, early{0}, indices{0};
+      const ThreadPool::Fn prologue = [&](int p, int) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(p == 0 ? 20 : 1));  // one slow part
+        part_hits[size_t(p)]++;
+        parts_done++;
+      };
+      pool.run(
+          40, threads,
+          [&](int, int) {
+            if (parts_done.load() != parts) early++;
+            indices++;
+          },
+          parts, &prologue);
+      for (int p = 0; p < parts; ++p) EXPECT_EQ(part_hits[size_t(p)].load(), 1) << "part " << p;
+      EXPECT_EQ(early.load(), 0) << "threads " << threads << " parts " << parts;
+      EXPECT_EQ(indices.load(), 40);
+    }
+}
+
 }  // namespace
 }  // namespace tauview

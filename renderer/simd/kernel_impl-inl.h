@@ -67,7 +67,7 @@ inline void cell_pos_v(const Consts& k, F x, F y, F z, I& ix, I& iy, I& iz, F& f
 }
 
 template <Store S>
-inline F sample_v(const Consts& k, F x, F y, F z) {
+__attribute__((noinline)) F sample_v(const Consts& k, F x, F y, F z) {
   I ix, iy, iz;
   F fx, fy, fz;
   cell_pos_v(k, x, y, z, ix, iy, iz, fx, fy, fz);
@@ -129,7 +129,7 @@ inline constexpr uint64_t kPrefetchBytes = 8ull << 20;  // redundant volumes abo
 // [SECTION] Classification helpers
 
 // table_lerp() at coordinate u for each lane: out = {r, g, b, a}.
-inline void table_lerp_v(const float* t, I size2, F u, F out[4]) {
+__attribute__((always_inline)) inline void table_lerp_v(const float* t, I size2, F u, F out[4]) {
   I i = imin(trunc_i(u), size2);
   F f = u - to_f(i);
   F r[8];
@@ -144,7 +144,7 @@ inline void table_lerp_v(const float* t, I size2, F u, F out[4]) {
 struct SummedRead {
   F T[4], D[4];
 };
-inline void summed_read_v(const float* summed, I size2, F u, SummedRead& out) {
+__attribute__((always_inline)) inline void summed_read_v(const float* summed, I size2, F u, SummedRead& out) {
   const I i = imin(trunc_i(u), size2);
   const F f = u - to_f(i);
   F r[8];
@@ -308,16 +308,23 @@ inline unsigned ess_walk(const EmptySpaceMap& m, const uint8_t* empty, const Pac
   return found;
 }
 
-// The ESS coverage range of the block holding the packet at (px0, py0).
-inline const float* coverage_of(const KernelContext& c, int px0, int py0) {
-  return c.coverage + size_t((py0 / kCoverageBlock) * c.coverage_w + px0 / kCoverageBlock) * 2;
+// The ESS coverage range of the block holding the packet at (px0, py0): the union of the parts.
+// Empty (lo > hi) when no non-empty cell reaches it.
+inline void coverage_of(const KernelContext& c, int px0, int py0, float& lo, float& hi) {
+  const float* e = c.coverage + size_t((py0 / kCoverageBlock) * c.coverage_w + px0 / kCoverageBlock) * 2;
+  lo = e[0], hi = e[1];
+  for (int p = 1; p < c.coverage_parts; ++p) {
+    e += c.coverage_stride;
+    lo = std::min(lo, e[0]), hi = std::max(hi, e[1]);
+  }
 }
 
 // Whether the ESS coverage clears the packet's block: none of its rays meets a non-empty cell.
 inline bool block_is_clear(const KernelContext& c, int px0, int py0) {
   if (!c.coverage) return false;
-  const float* e = coverage_of(c, px0, py0);
-  return !(e[0] <= e[1]);
+  float lo, hi;
+  coverage_of(c, px0, py0, lo, hi);
+  return !(lo <= hi);
 }
 
 // With ESS (empty != null) it also walks the macrocells (ess_walk, lanes in lockstep) but keeps
@@ -378,12 +385,11 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
   // clears need no walk, the others walk only that range of t.
   float t_lo = -__builtin_inff(), t_hi = __builtin_inff();
   if (c.coverage) {
-    const float* e = coverage_of(c, px0, py0);
-    if (!(e[0] <= e[1])) {
+    coverage_of(c, px0, py0, t_lo, t_hi);
+    if (!(t_lo <= t_hi)) {
       ps.live = 0;
       return;
     }
-    t_lo = e[0], t_hi = e[1];
   }
   alignas(64) float t_first[W], t_last[W];
   unsigned found_bits = ps.live;

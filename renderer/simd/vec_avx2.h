@@ -74,7 +74,8 @@ inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) {
 }
 
 // out[c][lane] = t[4 idx[lane] + c], c < 8: one 32-byte row load per lane and an 8x8 transpose.
-inline void rows8(const float* t, I idx, F out[8]) {
+// Always inlined: a call (GCC stopped inlining it once run_tile grew) cost 10% of a frame.
+__attribute__((always_inline)) inline void rows8(const float* t, I idx, F out[8]) {
   alignas(32) int ix[8];
   istore(ix, idx);
   __m256 r[8];

@@ -78,7 +78,8 @@ inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) {
 
 // Loads each lane's 8 consecutive floats at t + 4 idx (table entries idx and idx+1, 32 bytes)
 // and transposes them: out[c][lane] = t[4 idx[lane] + c]. Cheaper than 8 float gathers.
-inline void rows8(const float* t, I idx, F out[8]) {
+// Always inlined: a call (GCC stopped inlining it once run_tile grew) cost 10% of a frame.
+__attribute__((always_inline)) inline void rows8(const float* t, I idx, F out[8]) {
   alignas(64) int ix[16];
   store_lanes(ix, idx);
   __m512 r[8];

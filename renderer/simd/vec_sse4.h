@@ -76,7 +76,8 @@ inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) {
 }
 
 // out[c][lane] = t[4 idx[lane] + c], c < 8: two 16-byte loads per lane and two 4x4 transposes.
-inline void rows8(const float* t, I idx, F out[8]) {
+// Always inlined: a call (GCC stopped inlining it once run_tile grew) cost 10% of a frame.
+__attribute__((always_inline)) inline void rows8(const float* t, I idx, F out[8]) {
   alignas(16) int ix[4];
   istore(ix, idx);
   __m128 a0 = _mm_loadu_ps(t + 4 * ix[0]), b0 = _mm_loadu_ps(t + 4 * ix[0] + 4);
