@@ -225,7 +225,7 @@ inline bool classify_segment(const KernelContext& c, Method m, float s_prev, flo
       out = table_lerp(t.point.data(), t.size, s_cur);
     } else {
       Rgba ct = table_lerp(t.color_tau.data(), t.size, s_cur);
-      float alpha = -std::expm1(-ct.a * frac);
+      float alpha = one_minus_exp_neg(ct.a * frac);
       out = {ct.r * alpha, ct.g * alpha, ct.b * alpha, alpha};
     }
     return true;
@@ -241,7 +241,7 @@ inline bool classify_segment(const KernelContext& c, Method m, float s_prev, flo
   switch (m) {
     case Method::preint: alpha = alpha_four_lines(x); break;
     case Method::preint_simple: alpha = std::min(x, 1.0f); break;
-    default: alpha = -std::expm1(-x); break;  // preint-exact, and preint-full's partial segment
+    default: alpha = one_minus_exp_neg(x); break;  // preint-exact, and preint-full's partial segment
   }
   out = {e.r * frac, e.g * frac, e.b * frac, alpha};
   return true;

@@ -1,4 +1,5 @@
-// The four-line approximation of 1 - exp(-x) (paper section 2.2, Figure 1) and our tail fit.
+// The four-line approximation of 1 - exp(-x) (paper section 2.2, Figure 1), our tail fit, and
+// the polynomial 1 - exp(-x) of the exact-alpha paths.
 #include "alpha.h"
 
 #include <gtest/gtest.h>
@@ -53,6 +54,29 @@ TEST(Alpha, ClampedAndMonotone) {
   for (int i = 0; i <= 100000; ++i) {
     float a = alpha_four_lines(float(i) * 1e-4f);
     EXPECT_GE(a, prev) << "x = " << i * 1e-4;
+    prev = a;
+  }
+}
+
+TEST(Alpha, PolynomialExpIsWithin1e6OfTheExactValueAndZeroAtZero) {
+  EXPECT_EQ(one_minus_exp_neg(0.0f), 0.0f);
+  double worst = 0;
+  for (int i = 0; i <= 400000; ++i) {
+    const float x = float(i) * 1e-4f;  // [0, 40]
+    worst = std::max(worst, std::abs(double(one_minus_exp_neg(x)) + std::expm1(-double(x))));
+  }
+  std::printf("polynomial 1 - exp(-x) max error on [0, 40]: %.3g\n", worst);
+  EXPECT_LT(worst, 1e-6);
+  // Far out it saturates at 1 (the reduction clamps at 87) and never leaves [0, 1].
+  for (float x : {50.0f, 87.0f, 100.0f, 1e6f, 1e30f}) {
+    EXPECT_LE(one_minus_exp_neg(x), 1.0f) << x;
+    EXPECT_GT(one_minus_exp_neg(x), 1.0f - 1e-6f) << x;
+  }
+  // Monotone on a fine grid near zero, where the ray-segment opacities live.
+  float prev = 0;
+  for (int i = 1; i <= 10000; ++i) {
+    const float a = one_minus_exp_neg(float(i) * 1e-5f);
+    EXPECT_GE(a, prev) << i;
     prev = a;
   }
 }

@@ -3,12 +3,10 @@
 // Metric: max per-channel absolute difference of premultiplied RGBA in [0, 1]. Issue 5 allows
 // 1/255; we hold the kernels far tighter, because a 1/255 bound would not notice a wrong
 // kMinDelta limit (0.0015) or a swapped lerp order:
-// - standard, preint, preint-simple, preint-full: 1e-6. By design these are bit-exact (the
-//   vector code performs the scalar code's float operations in the same order, both built with
-//   -ffp-contract=off, and measured differences are 0); the bound only leaves room for a compiler
-//   that rounds a float->double conversion differently.
-// - preint-exact: 1e-5. Its alpha = 1 - exp(-x) uses a vector polynomial exp (absolute error
-//   < 1e-6) instead of std::expm1.
+// every method 1e-6. By design the kernels are bit-exact (the vector code performs the scalar
+// code's float operations in the same order, both built with -ffp-contract=off, and 1 - exp(-x)
+// is alpha.h's polynomial on both sides; measured differences are 0); the bound only leaves
+// room for a compiler that rounds a float->double conversion differently.
 // On failure the two images and an amplified difference are written to the test output dir.
 // Every ISA this CPU supports is tested; the others are skipped by name.
 // Built twice (tests/simd.cmake): simd_kernel_test (label render) has everything but the
@@ -150,7 +148,7 @@ double max_diff(const Frame& a, const Frame& b) {
   return d;
 }
 
-[[maybe_unused]] double tolerance(Method m) { return m == Method::preint_exact ? 1e-5 : 1e-6; }
+[[maybe_unused]] double tolerance(Method) { return 1e-6; }
 
 #ifndef TAUVIEW_SIMD_THREADS_ONLY
 class SimdKernel : public ::testing::TestWithParam<std::tuple<Isa, Method>> {

@@ -10,8 +10,9 @@
 //
 // Semantics are exactly kernel.h's scalar reference: the same sample positions t0 + k d, the
 // same trilinear order (x, then y, then z), the same table interpolation and kMinDelta limit,
-// the same threshold skip and compositing order, ERT by `trans < ert`, and each ray's partial
-// last segment through the scalar trace_tail(). Rays run in packets of W lanes in lockstep
+// the same threshold skip and compositing order, ERT by `trans < ert`, the same partial last
+// segment as trace_tail() (alpha.h's 1 - exp(-x) polynomial where an exponential is needed).
+// Rays run in packets of W lanes in lockstep
 // (structure of arrays); lane l's k runs from its first span's k0 to its last span's k1 (with
 // ESS the segments between spans are exactly zero, so sampling straight through changes no
 // pixel and avoids branchy skipping). The next sample position depends only on k, never on the
@@ -183,8 +184,7 @@ inline F alpha_four_lines_v(F x) {
   return vmin(vmax(r, fset(0.0f)), fset(1.0f));
 }
 
-// 1 - exp(-x) (the scalar code's -expm1(-x)), absolute error below 1e-6: Cody-Waite reduction
-// by ln 2 and a degree-6 Taylor polynomial on |r| <= ln(2)/2. Exactly 0 at x = 0.
+// one_minus_exp_neg() of alpha.h on W lanes: the same float operations in the same order.
 inline F one_minus_exp_neg_v(F x) {
   F y = vmax(fset(0.0f) - x, fset(-87.0f));
   F n = round_near(y * fset(1.44269504088896341f));
@@ -436,12 +436,8 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
   const F step = fset(c.step), ert = fset(c.ert), thr = fset(c.threshold);
   const F one = fset(1.0f), zero = fset(0.0f);
   const I size2 = iset(kt.size - 2), vsize = iset(kt.size), ione = iset(1);
-  // The partial last segment runs in the vector code where that is exact (no exp involved);
-  // standard, preint-exact and preint-full take std::expm1 there, so they call the scalar tail.
-  constexpr bool kVectorTail = Mth == Method::preint || Mth == Method::preint_simple;
   PacketSetup ps;
-  RaySetup ray;  // for the scalar tail
-  alignas(64) float res_r[W], res_g[W], res_b[W], res_t[W], res_s[W];
+  alignas(64) float res_r[W], res_g[W], res_b[W], res_t[W];
   uint64_t samples = 0;
   double nominal = 0;
   const int width = c.opts.width;
@@ -544,7 +540,7 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
           s_prev = sel(act, s, s_prev);
           act = andnot(trans < ert, act);
         }
-        if constexpr (kVectorTail) {
+        {
           // trace_tail(): the partial last segment (fraction `tail` of a step, ending at the exit
           // point) of the lanes whose span reaches k_full and that are not terminated.
           const F tail = fload(ps.tail);
@@ -554,33 +550,40 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
             const F tt = fload(ps.t_tail);
             const F s = sample_v<S>(k, vox + tt * vdx, voy + tt * vdy, voz + tt * vdz);
             samples += unsigned(__builtin_popcount(bits(tm)));
-            const F smax = vmax(s_prev, s), smin = vmin(s_prev, s);
-            const M m = tm & (smax >= thr);
-            if (any(m)) {
-              SummedRead rs_prev, rs;
-              summed_read_v(kt.summed, size2, s_prev, rs_prev);
-              summed_read_v(kt.summed, size2, s, rs);
-              F e[4];
-              preint_pair_v(rs_prev, rs, s_prev, s, size2, e);
-              const F x = e[3] * tail;
-              const F alpha = Mth == Method::preint ? alpha_four_lines_v(x) : vmin(x, one);
-              composite(m, e[0] * tail, e[1] * tail, e[2] * tail, alpha);
+            if constexpr (Mth == Method::standard) {
+              const M m = tm & (s >= thr);
+              if (any(m)) {
+                F ct[4];
+                table_lerp_v(kt.color_tau, size2, s, ct);
+                const F alpha = one_minus_exp_neg_v(ct[3] * tail);
+                composite(m, ct[0] * alpha, ct[1] * alpha, ct[2] * alpha, alpha);
+              }
+            } else {
+              const F smax = vmax(s_prev, s);
+              const M m = tm & (smax >= thr);
+              if (any(m)) {
+                SummedRead rs_prev, rs;
+                summed_read_v(kt.summed, size2, s_prev, rs_prev);
+                summed_read_v(kt.summed, size2, s, rs);
+                F e[4];
+                preint_pair_v(rs_prev, rs, s_prev, s, size2, e);
+                const F x = e[3] * tail;
+                F alpha;
+                if constexpr (Mth == Method::preint) alpha = alpha_four_lines_v(x);
+                else if constexpr (Mth == Method::preint_simple) alpha = vmin(x, one);
+                else alpha = one_minus_exp_neg_v(x);  // preint-exact; preint-full's partial segment
+                composite(m, e[0] * tail, e[1] * tail, e[2] * tail, alpha);
+              }
             }
           }
         }
       }
-      fstore(res_r, cr), fstore(res_g, cg), fstore(res_b, cb), fstore(res_t, trans), fstore(res_s, s_prev);
+      fstore(res_r, cr), fstore(res_g, cg), fstore(res_b, cb), fstore(res_t, trans);
       for (int l = 0; l < W; ++l) {
         const int px = px0 + l % kPacketW, py = py0 + l / kPacketW;
         if (px >= tile.x1 || py >= tile.y1) continue;
         RayState st;
         st.r = res_r[l], st.g = res_g[l], st.b = res_b[l], st.trans = res_t[l];
-        if (!kVectorTail && (live & (1u << l)) && ps.k1[l] == ps.k_full[l] && ps.tail[l] > 0) {
-          ray.ox = ps.ox[l], ray.oy = ps.oy[l], ray.oz = ps.oz[l];
-          ray.dx = ps.dx[l], ray.dy = ps.dy[l], ray.dz = ps.dz[l];
-          ray.t_tail = ps.t_tail[l], ray.tail = ps.tail[l];
-          simd::finish_tail(c, ray, res_s[l], st, samples);
-        }
         float* p = out + (size_t(py) * size_t(width) + size_t(px)) * 4;
         p[0] = st.r, p[1] = st.g, p[2] = st.b, p[3] = 1.0f - st.trans;
       }
@@ -603,7 +606,7 @@ void run_tile_store(const KernelContext& c, const KernelTables& kt, const Tile& 
 
 void tile(const KernelContext& c, const Tile& t, float* out, TileStats& st) {
   const KernelTables kt = simd::kernel_tables(c);
-  const bool tables_ok = c.opts.method == Method::standard ? kt.point != nullptr
+  const bool tables_ok = c.opts.method == Method::standard ? kt.point != nullptr && kt.color_tau != nullptr
                          : c.opts.method == Method::preint_full ? kt.full != nullptr && kt.summed != nullptr
                                                                : kt.summed != nullptr;
   if (!tables_ok || kt.size < 2 || !simd::indices_fit(c)) {

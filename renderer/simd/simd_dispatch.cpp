@@ -13,13 +13,10 @@ KernelTables kernel_tables(const KernelContext& c) {
   k.size = t.size;
   k.summed = t.summed.empty() ? nullptr : &t.summed[0].r;
   k.point = t.point.empty() ? nullptr : &t.point[0].r;
+  k.color_tau = t.color_tau.empty() ? nullptr : &t.color_tau[0].r;
   k.full = t.full.empty() ? nullptr : &t.full[0].r;
   k.empty = c.ess && !c.ess->empty.empty() ? c.ess->empty.data() : nullptr;
   return k;
-}
-
-void finish_tail(const KernelContext& c, const RaySetup& r, float s_last, RayState& st, uint64_t& samples) {
-  trace_tail(c, r, s_last, st, samples);
 }
 
 bool indices_fit(const KernelContext& c) {

@@ -16,14 +16,12 @@ namespace tauview::simd {
 struct KernelTables {
   const float* summed = nullptr;
   const float* point = nullptr;
+  const float* color_tau = nullptr;
   const float* full = nullptr;
   int size = 0;
   const uint8_t* empty = nullptr;  // ESS map (c.ess->empty), null when ESS is off
 };
 KernelTables kernel_tables(const KernelContext& c);
-
-// trace_tail() of kernel.h, compiled for the baseline ISA.
-void finish_tail(const KernelContext& c, const RaySetup& r, float s_last, RayState& st, uint64_t& samples);
 
 // Whether every voxel/cell index of this volume fits the 32-bit gather indices (else the
 // kernels fall back to the scalar loop).
