@@ -33,6 +33,10 @@ struct Consts {
   I sy, sz, sz_m2;       // plain byte/element strides of +y and +z; sz - 2
   I cx, cy;              // redundant: nx - 1, ny - 1
   F scale, offset, top;  // storage -> table coordinate
+  // The map is the identity (8-bit data, 256-entry table, full window): a trilinear value lies
+  // between its corners, in [0, 255], so s * 1 + 0 clamped to [0, 255] is s and the four
+  // operations at the end of every sample's latency chain are skipped.
+  bool identity = false;
   const void* data = nullptr;
 };
 
@@ -44,6 +48,7 @@ inline Consts make_consts(const KernelContext& c) {
   k.sy = iset(c.nx), k.sz = iset(c.nx * c.ny), k.sz_m2 = iset(c.nx * c.ny - 2);
   k.cx = iset(c.nx - 1), k.cy = iset(c.ny - 1);
   k.scale = fset(c.coord_scale), k.offset = fset(c.coord_offset), k.top = fset(c.table_top);
+  k.identity = (c.data8 || c.red8) && c.coord_scale == 1.0f && c.coord_offset == 0.0f && c.table_top >= 255.0f;
   k.data = c.red8 ? static_cast<const void*>(c.red8)
            : c.red16 ? static_cast<const void*>(c.red16)
            : c.data8 ? static_cast<const void*>(c.data8)
@@ -110,6 +115,7 @@ __attribute__((noinline)) F sample_v(const Consts& k, F x, F y, F z) {
   F c01 = lerpv(to_f(q[4]), to_f(q[5]), fx), c11 = lerpv(to_f(q[6]), to_f(q[7]), fx);
   F c0 = lerpv(c00, c10, fy), c1 = lerpv(c01, c11, fy);
   F s = lerpv(c0, c1, fz);
+  if (k.identity) return s;
   return vmin(vmax(s * k.scale + k.offset, fset(0.0f)), k.top);
 }
 
