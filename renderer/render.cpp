@@ -358,7 +358,7 @@ void tile_reference(const KernelContext& c, const Tile& tile, float* out, TileSt
 
 namespace {
 constexpr int kTileSize = 16;
-constexpr size_t kCoverageCells = 4096;
+constexpr size_t kCoverageCells = 8192;
 static_assert(kTileSize % kCoverageBlock == 0, "coverage blocks tile the tiles");
 }  // namespace
 
