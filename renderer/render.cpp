@@ -432,20 +432,26 @@ void ess_coverage_part(const KernelContext& c, Coverage& cov, int part) {
   std::vector<double>& lattice = cov.lattice[size_t(part)];
   lattice.resize(size_t(z1 - z0 + 1) * size_t(ly) * size_t(lx) * 3);
   double* lat = lattice.data();
+  // Along a lattice row only x moves: v, l, ax and ay step by constants.
+  const double dx = b * c.spacing[0];
+  const Vec3 step_v{dx, 0, 0};
+  const double dl = dot(step_v, cov.r_l), dax = dot(step_v, cov.r_x), day = dot(step_v, cov.r_y);
   for (int k = z0; k <= z1; ++k)
-    for (int j = 0; j < ly; ++j)
+    for (int j = 0; j < ly; ++j) {
+      const Vec3 v0 = Vec3{c.box_min[0], c.box_min[1] + j * b * c.spacing[1], c.box_min[2] + k * b * c.spacing[2]} -
+                      cam.position;
+      const double l0 = dot(v0, cov.r_l), ax0 = dot(v0, cov.r_x), ay0 = dot(v0, cov.r_y);
+      const double yz2 = v0.y * v0.y + v0.z * v0.z;
       for (int i = 0; i < lx; ++i, lat += 3) {
-        const Vec3 p{c.box_min[0] + i * b * c.spacing[0], c.box_min[1] + j * b * c.spacing[1],
-                     c.box_min[2] + k * b * c.spacing[2]};
-        const Vec3 v = p - cam.position;
-        const double l = dot(v, cov.r_l), ax = dot(v, cov.r_x), ay = dot(v, cov.r_y);
+        const double l = l0 + i * dl, ax = ax0 + i * dax, ay = ay0 + i * day, vx = v0.x + i * dx;
         if (cam.ortho) {
           lat[0] = ax + cov.x0, lat[1] = ay + cov.y0, lat[2] = l;
         } else {  // l > 0: ess_coverage_plan() checked the grid's box
           const double inv_l = 1.0 / l;
-          lat[0] = ax * inv_l + cov.x0, lat[1] = ay * inv_l + cov.y0, lat[2] = length(v);
+          lat[0] = ax * inv_l + cov.x0, lat[1] = ay * inv_l + cov.y0, lat[2] = std::sqrt(vx * vx + yz2);
         }
       }
+    }
   const size_t sy_l = size_t(lx) * 3, sz_l = size_t(lx) * size_t(ly) * 3;
   for (int z = z0; z < z1; ++z)
     for (int y = 0; y < gy; ++y)
