@@ -495,11 +495,15 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
         // segment k is classified and composited, so their latency overlaps that work (the
         // positions depend only on k; lanes past their end read clamped, unused positions).
         F s_next = sample_k(kk + ione);
+        bool prefetch_now = false;
         for (;;) {
           kk = kk + ione;
           act = act & (kk <= kend);
           if (!any(act)) break;
-          if (prefetch) prefetch_ahead(kk + iset(kPrefetchAhead), bits(act));
+          // Every other sample: at d <= 1 a lane's cell (and cache line) mostly changes every
+          // few samples, and half the prefetches made the large scene 4% faster.
+          prefetch_now = !prefetch_now;
+          if (prefetch && prefetch_now) prefetch_ahead(kk + iset(kPrefetchAhead), bits(act));
           const F s = s_next;
           s_next = sample_k(kk + ione);
           samples += unsigned(__builtin_popcount(bits(act)));
