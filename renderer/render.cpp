@@ -7,6 +7,7 @@
 #include "render.h"
 
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 
@@ -567,12 +568,13 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
     c.coverage_stride = size_t(coverage_.bw) * size_t(coverage_.bh) * 2;
     c.coverage_walk = coverage_.cell != c.ess->cell;
   }
-  const ThreadPool::Fn coverage_part = [&](int part, int) { ess_coverage_part(c, coverage_, part); };
+  const auto coverage_job = [&](int part, int) { ess_coverage_part(c, coverage_, part); };
+  const ThreadPool::Fn coverage_part = std::ref(coverage_job);
   slots_.assign(size_t(threads), Slot{});
   std::vector<Slot>& slots = slots_;
   float* pixels = out.rgba.data();
   auto t_start = std::chrono::steady_clock::now();
-  pool_.run(tiles_x * tiles_y, threads, [&](int index, int slot) {
+  const auto tile_job = [&](int index, int slot) {
     Slot& sl = slots[size_t(slot)];
     if (sl.cancelled || (cancel && cancel->cancelled())) {
       sl.cancelled = true;
@@ -584,7 +586,10 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
     TileStats ts;
     kernel(c, t, pixels, ts);
     sl.samples += ts.samples, sl.nominal += ts.nominal;
-  }, coverage_parts, &coverage_part);
+  };
+  // std::ref: a std::function holding a reference never allocates (the closure itself would
+  // not fit its small buffer: one allocation per frame).
+  pool_.run(tiles_x * tiles_y, threads, std::ref(tile_job), coverage_parts, &coverage_part);
   stats.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
   for (auto& sl : slots) {
     stats.samples += sl.samples;
