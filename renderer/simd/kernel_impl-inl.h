@@ -12,8 +12,7 @@
 // same trilinear order (x, then y, then z), the same table interpolation and kMinDelta limit,
 // the same threshold skip and compositing order, ERT by `trans < ert`, the same partial last
 // segment as trace_tail() (alpha.h's 1 - exp(-x) polynomial where an exponential is needed).
-// Rays run in packets of W lanes in lockstep
-// (structure of arrays); lane l's k runs from its first span's k0 to its last span's k1 (with
+// Rays run in packets of W lanes in lockstep (structure of arrays); lane l's k runs from its first span's k0 to its last span's k1 (with
 // ESS the segments between spans are exactly zero, so sampling straight through changes no
 // pixel and avoids branchy skipping). The next sample position depends only on k, never on the
 // compositing state.
@@ -207,6 +206,15 @@ inline F one_minus_exp_neg_v(F x) {
 }
 
 
+// classify_segment()'s alpha of a pre-integrated segment of optical depth x, by method
+// (preint-full reaches it only for its partial last segment).
+template <Method Mth>
+inline F segment_alpha_v(F x) {
+  if constexpr (Mth == Method::preint) return alpha_four_lines_v(x);
+  else if constexpr (Mth == Method::preint_simple) return vmin(x, fset(1.0f));
+  else return one_minus_exp_neg_v(x);  // preint-exact, preint-full
+}
+
 // [SECTION] Ray set-up without ESS, W lanes at once
 
 // setup_ray() for a packet: the float operations of kernel.h's RayFrame and setup_ray in the
@@ -333,9 +341,9 @@ inline bool block_is_clear(const KernelContext& c, int px0, int py0) {
   return !(lo <= hi);
 }
 
-// With ESS (empty != null) it also walks the macrocells (ess_walk, lanes in lockstep) but keeps
-// only the first non-empty stretch's start and the last one's end: the kernel samples straight through between them (the segments in between are
-// exactly zero, so the image is the scalar one).
+// With ESS (empty != null) it also clips each lane to its first and last non-empty stretch (from
+// the block's coverage range, or ess_walk within it): the kernel samples straight through
+// between them (the segments in between are exactly zero, so the image is the scalar one).
 template <bool Ortho>
 void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0, const Tile& tile,
                   PacketSetup& ps) {
@@ -388,7 +396,7 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
   istore(ps.k1, sel(live, kfull, iset(-1)));
   if (!empty || !ps.live) return;
   // The ESS coverage bounds where this packet's rays can meet a non-empty macrocell: packets it
-  // clears need no walk, the others walk only that range of t.
+  // clears take no samples, the others sample (or walk, see coverage_walk) only that range of t.
   float t_lo = -__builtin_inff(), t_hi = __builtin_inff();
   if (c.coverage) {
     coverage_of(c, px0, py0, t_lo, t_hi);
@@ -537,11 +545,7 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
                 F e[4];
                 preint_pair_v(rp, rc, s_prev, s, size2, e);
                 rp = rc, prev_read = true;
-                F alpha;
-                if constexpr (Mth == Method::preint) alpha = alpha_four_lines_v(e[3]);
-                else if constexpr (Mth == Method::preint_simple) alpha = vmin(e[3], one);
-                else alpha = one_minus_exp_neg_v(e[3]);
-                composite(m, e[0], e[1], e[2], alpha);
+                composite(m, e[0], e[1], e[2], segment_alpha_v<Mth>(e[3]));
               }
             } else {
               prev_read = false;  // the table work was skipped: s has no read to carry
@@ -577,12 +581,7 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
                 summed_read_v(kt.summed, size2, s, rs);
                 F e[4];
                 preint_pair_v(rs_prev, rs, s_prev, s, size2, e);
-                const F x = e[3] * tail;
-                F alpha;
-                if constexpr (Mth == Method::preint) alpha = alpha_four_lines_v(x);
-                else if constexpr (Mth == Method::preint_simple) alpha = vmin(x, one);
-                else alpha = one_minus_exp_neg_v(x);  // preint-exact; preint-full's partial segment
-                composite(m, e[0] * tail, e[1] * tail, e[2] * tail, alpha);
+                composite(m, e[0] * tail, e[1] * tail, e[2] * tail, segment_alpha_v<Mth>(e[3] * tail));
               }
             }
           }
