@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <mutex>
+#include <new>
+
+#include <sys/mman.h>
 
 #include "error.h"
 
@@ -46,6 +50,20 @@ PreparedVolume::PreparedVolume(Volume v) : volume_(std::move(v)) {
 
 namespace {
 
+// A buffer for a volume layout far larger than the caches, aligned to 2 MiB and advised to be
+// backed by transparent huge pages: the rays' gathers hop between z slices hundreds of KiB
+// apart, and with 4 KiB pages nearly every one of them also missed the TLB.
+void* large_buffer(size_t bytes) {
+  constexpr size_t kHuge = size_t(2) << 20;
+  const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+  void* p = std::aligned_alloc(kHuge, rounded == 0 ? kHuge : rounded);
+  if (!p) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+  madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without THP the pages stay small
+#endif
+  return p;
+}
+
 template <class T, class Out>
 void build_redundant(const Volume& v, const std::vector<T>& src, Out emit) {
   const int nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
@@ -60,28 +78,30 @@ void build_redundant(const Volume& v, const std::vector<T>& src, Out emit) {
 
 }  // namespace
 
+void PreparedVolume::FreeBytes::operator()(void* p) const { std::free(p); }
+
 const uint64_t* PreparedVolume::redundant8() const {
   TAUVIEW_CHECK(!volume_.is16);
   std::call_once(redundant_once_, [&] {
-    const auto& d = volume_.dims;
-    red8_.reserve(size_t(d[0] - 1) * (d[1] - 1) * (d[2] - 1));
+    red8_.reset(static_cast<uint64_t*>(large_buffer(redundant_bytes())));
+    uint64_t* out = red8_.get();
     build_redundant(volume_, volume_.data8, [&](const uint8_t* c) {
       uint64_t w = 0;
       for (int k = 0; k < 8; ++k) w |= uint64_t(c[k]) << (8 * k);
-      red8_.push_back(w);
+      *out++ = w;
     });
   });
-  return red8_.data();
+  return red8_.get();
 }
 
 const uint16_t* PreparedVolume::redundant16() const {
   TAUVIEW_CHECK(volume_.is16);
   std::call_once(redundant_once_, [&] {
-    const auto& d = volume_.dims;
-    red16_.reserve(size_t(d[0] - 1) * (d[1] - 1) * (d[2] - 1) * 8);
-    build_redundant(volume_, volume_.data16, [&](const uint16_t* c) { red16_.insert(red16_.end(), c, c + 8); });
+    red16_.reset(static_cast<uint16_t*>(large_buffer(redundant_bytes())));
+    uint16_t* out = red16_.get();
+    build_redundant(volume_, volume_.data16, [&](const uint16_t* c) { out = std::copy(c, c + 8, out); });
   });
-  return red16_.data();
+  return red16_.get();
 }
 
 size_t PreparedVolume::redundant_bytes() const {

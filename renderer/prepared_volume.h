@@ -49,8 +49,12 @@ class PreparedVolume {
   Volume volume_;
   MacrocellGrid macrocells_;
   mutable std::once_flag redundant_once_;
-  mutable std::vector<uint64_t> red8_;
-  mutable std::vector<uint16_t> red16_;
+  // Page-aligned and, where the kernel allows it, backed by 2 MiB pages (see large_buffer()).
+  struct FreeBytes {
+    void operator()(void* p) const;
+  };
+  mutable std::unique_ptr<uint64_t[], FreeBytes> red8_;
+  mutable std::unique_ptr<uint16_t[], FreeBytes> red16_;
 };
 
 // Which macrocells the current tables make empty (the TF, with the threshold folded in, is zero
