@@ -315,7 +315,10 @@ inline unsigned ess_walk(const EmptySpaceMap& m, const uint8_t* empty, const Pac
   F t_first, t_back;
   const unsigned found = walk_first(m, empty, o, d, inv, t_in, t_out, live, t_first);
   fstore(t_first_out, t_first);
-  if (!found) return 0;
+  if (!found) {
+    fstore(t_last_out, t_out);
+    return 0;
+  }
   for (int a = 0; a < 3; ++a) d[a] = zero - d[a], inv[a] = zero - inv[a];
   const unsigned back = walk_first(m, empty, o, d, inv, zero - t_out, zero - t_in, found, t_back);
   fstore(t_last_out, sel(from_bits(back), zero - t_back, t_out));
@@ -405,41 +408,32 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
       return;
     }
   }
-  alignas(64) float t_first[W], t_last[W];
+  F first, last;  // t_in is the lanes' ps.t0
   unsigned found_bits = ps.live;
   if (c.coverage && !c.coverage_walk) {
     // The block's range comes from the map's own cells: sample all of it. Walking each ray
     // would shorten some rays' stretches, but measured, the walk cost more than it saved.
-    for (int l = 0; l < W; ++l) t_first[l] = std::max(t_lo, ps.t0[l]), t_last[l] = std::min(t_hi, ps.t_tail[l]);
+    first = vmax(fset(t_lo), t_in), last = vmin(fset(t_hi), fload(ps.t_tail));
   } else {
+    alignas(64) float t_first[W], t_last[W];
     found_bits = ess_walk(*c.ess, empty, ps, ps.live, t_lo, t_hi, t_first, t_last);
+    first = fload(t_first), last = fload(t_last);
   }
-  // add_span() for the first and the last non-empty stretch: floor((ta - t_in) / d) - 1 and
-  // ceil((tb - t_in) / d) + 1.
-  const float step_f = c.step;
-  for (int l = 0; l < W; ++l) {
-    if (!(ps.live >> l & 1u)) continue;
-    if (!(found_bits >> l & 1u)) {
-      ps.live &= ~(1u << l);
-      ps.k1[l] = -1;
-      continue;
-    }
-    const int kf = ps.k_full[l];
-    int k0 = int(std::floor((t_first[l] - ps.t0[l]) / step_f)) - 1;
-    k0 = k0 < 0 ? 0 : k0;
-    int k1 = int(std::ceil((t_last[l] - ps.t0[l]) / step_f)) + 1;
-    k1 = k1 < kf ? k1 : kf;
-    if (k1 <= k0) {
-      if (k0 >= kf && ps.tail[l] > 0) {
-        k0 = k1 = kf;
-      } else {
-        ps.live &= ~(1u << l);
-        ps.k1[l] = -1;
-        continue;
-      }
-    }
-    ps.k0[l] = k0, ps.k1[l] = k1;
-  }
+  // add_span() for the first and the last non-empty stretch, all lanes at once:
+  // k0 = max(floor((ta - t_in) / d) - 1, 0), k1 = min(ceil((tb - t_in) / d) + 1, k_full). A lane
+  // whose stretch is empty keeps only the partial last segment when its start lies at or past
+  // k_full, and is dead otherwise (as is a lane whose walk met no non-empty cell).
+  const F step = fset(c.step);
+  const I izero = iset(0), kf = iload(ps.k_full);
+  I k0 = trunc_i(round_down((first - t_in) / step) - one);
+  k0 = sel(k0 <= izero, izero, k0);
+  const I k1 = imin(trunc_i((zero - round_down(zero - (last - t_in) / step)) + one), kf);
+  const M no_span = k1 <= k0;
+  const M tail_only = no_span & (kf <= k0) & (zero < fload(ps.tail));
+  const M keep = from_bits(ps.live & found_bits) & andnot(andnot(tail_only, no_span), from_bits(ps.live));
+  ps.live = bits(keep);
+  istore(ps.k0, sel(keep, sel(tail_only, kf, k0), izero));
+  istore(ps.k1, sel(keep, sel(tail_only, kf, k1), iset(-1)));
 }
 
 // [SECTION] Packet loop
