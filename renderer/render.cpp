@@ -428,7 +428,7 @@ void ess_coverage_part(const KernelContext& c, Coverage& cov, int part) {
   const int z0 = int(int64_t(cov.gz) * part / cov.parts), z1 = int(int64_t(cov.gz) * (part + 1) / cov.parts);
   if (z1 <= z0) return;
   const double b = cov.cell;
-  // Lattice point (i, j, k) for k in [z0, z1]: pixel x, pixel y, t.
+  // Lattice point (i, j, k) for k in [z0, z1]: pixel x, pixel y, t (perspective: t squared).
   const int lx = gx + 1, ly = gy + 1;
   std::vector<double>& lattice = cov.lattice[size_t(part)];
   lattice.resize(size_t(z1 - z0 + 1) * size_t(ly) * size_t(lx) * 3);
@@ -449,7 +449,8 @@ void ess_coverage_part(const KernelContext& c, Coverage& cov, int part) {
           lat[0] = ax + cov.x0, lat[1] = ay + cov.y0, lat[2] = l;
         } else {  // l > 0: ess_coverage_plan() checked the grid's box
           const double inv_l = 1.0 / l;
-          lat[0] = ax * inv_l + cov.x0, lat[1] = ay * inv_l + cov.y0, lat[2] = std::sqrt(vx * vx + yz2);
+          // The squared distance: a cell's range needs the square root of its largest only.
+          lat[0] = ax * inv_l + cov.x0, lat[1] = ay * inv_l + cov.y0, lat[2] = vx * vx + yz2;
         }
       }
     }
@@ -466,7 +467,9 @@ void ess_coverage_part(const KernelContext& c, Coverage& cov, int part) {
           lo_y = std::min(lo_y, p[1]), hi_y = std::max(hi_y, p[1]);
           t_lo = std::min(t_lo, p[2]), t_hi = std::max(t_hi, p[2]);
         }
+        if (!(hi_x >= -1.0 && lo_x <= W && hi_y >= -1.0 && lo_y <= H)) continue;
         if (!cam.ortho) {  // the nearest point of the box need not be a corner
+          t_hi = std::sqrt(t_hi);
           const int g0[3] = {x, y, z};
           Vec3 q;
           for (int a = 0; a < 3; ++a) {
@@ -475,7 +478,6 @@ void ess_coverage_part(const KernelContext& c, Coverage& cov, int part) {
           }
           t_lo = length(q - cam.position);
         }
-        if (!(hi_x >= -1.0 && lo_x <= W && hi_y >= -1.0 && lo_y <= H)) continue;
         const float tl = float(t_lo - 1e-5 * std::abs(t_lo) - 1e-6), th = float(t_hi + 1e-5 * std::abs(t_hi) + 1e-6);
         const int bx0 = std::max(0, int(std::floor((lo_x - 1.0) / kCoverageBlock)));
         const int bx1 = std::min(bw - 1, int(std::floor((hi_x + 1.0) / kCoverageBlock)));
