@@ -50,16 +50,18 @@ PreparedVolume::PreparedVolume(Volume v) : volume_(std::move(v)) {
 
 namespace {
 
-// A buffer for a volume layout far larger than the caches, aligned to 2 MiB and advised to be
-// backed by transparent huge pages: the rays' gathers hop between z slices hundreds of KiB
-// apart, and with 4 KiB pages nearly every one of them also missed the TLB.
-void* large_buffer(size_t bytes) {
-  constexpr size_t kHuge = size_t(2) << 20;
-  const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-  void* p = std::aligned_alloc(kHuge, rounded == 0 ? kHuge : rounded);
+// The buffer of a redundant layout, cache-line aligned. From 2 MiB on it is aligned to 2 MiB
+// and advised to be backed by transparent huge pages: the rays' gathers through a large volume
+// hop between z slices hundreds of KiB apart, and with 4 KiB pages nearly every one of them also
+// missed the TLB (the large scene 4% faster).
+void* layout_buffer(size_t bytes) {
+  constexpr size_t kHuge = size_t(2) << 20, kLine = 64;
+  const size_t align = bytes >= kHuge ? kHuge : kLine;
+  const size_t rounded = std::max((bytes + align - 1) / align * align, align);
+  void* p = std::aligned_alloc(align, rounded);
   if (!p) throw std::bad_alloc();
 #ifdef MADV_HUGEPAGE
-  madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without THP the pages stay small
+  if (align == kHuge) madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without THP the pages stay small
 #endif
   return p;
 }
@@ -83,7 +85,7 @@ void PreparedVolume::FreeBytes::operator()(void* p) const { std::free(p); }
 const uint64_t* PreparedVolume::redundant8() const {
   TAUVIEW_CHECK(!volume_.is16);
   std::call_once(redundant_once_, [&] {
-    red8_.reset(static_cast<uint64_t*>(large_buffer(redundant_bytes())));
+    red8_.reset(static_cast<uint64_t*>(layout_buffer(redundant_bytes())));
     uint64_t* out = red8_.get();
     build_redundant(volume_, volume_.data8, [&](const uint8_t* c) {
       uint64_t w = 0;
@@ -97,7 +99,7 @@ const uint64_t* PreparedVolume::redundant8() const {
 const uint16_t* PreparedVolume::redundant16() const {
   TAUVIEW_CHECK(volume_.is16);
   std::call_once(redundant_once_, [&] {
-    red16_.reset(static_cast<uint16_t*>(large_buffer(redundant_bytes())));
+    red16_.reset(static_cast<uint16_t*>(layout_buffer(redundant_bytes())));
     uint16_t* out = red16_.get();
     build_redundant(volume_, volume_.data16, [&](const uint16_t* c) { out = std::copy(c, c + 8, out); });
   });

@@ -49,7 +49,7 @@ class PreparedVolume {
   Volume volume_;
   MacrocellGrid macrocells_;
   mutable std::once_flag redundant_once_;
-  // Page-aligned and, where the kernel allows it, backed by 2 MiB pages (see large_buffer()).
+  // Cache-line aligned; from 2 MiB on, advised to be backed by 2 MiB pages (layout_buffer()).
   struct FreeBytes {
     void operator()(void* p) const;
   };
