@@ -408,7 +408,7 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
       return;
     }
   }
-  F first, last;  // t_in is the lanes' ps.t0
+  F first, last;  // where each lane's data may start and end (t_in: where its ray enters the box)
   unsigned found_bits = ps.live;
   if (c.coverage && !c.coverage_walk) {
     // The block's range comes from the map's own cells: sample all of it. Walking each ray
@@ -430,7 +430,7 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
   const I k1 = imin(trunc_i((zero - round_down(zero - (last - t_in) / step)) + one), kf);
   const M no_span = k1 <= k0;
   const M tail_only = no_span & (kf <= k0) & (zero < fload(ps.tail));
-  const M keep = from_bits(ps.live & found_bits) & andnot(andnot(tail_only, no_span), from_bits(ps.live));
+  const M keep = andnot(andnot(tail_only, no_span), from_bits(ps.live & found_bits));
   ps.live = bits(keep);
   istore(ps.k0, sel(keep, sel(tail_only, kf, k0), izero));
   istore(ps.k1, sel(keep, sel(tail_only, kf, k1), iset(-1)));
