@@ -66,6 +66,11 @@ struct KernelContext {
   int coverage_parts = 1;
   size_t coverage_stride = 0;
   bool coverage_walk = true;
+  // The pixel lattice (RenderOptions): tiles, packets and `out` are in compact pixels (out_w
+  // wide); compact pixel (x, y) is camera pixel (lat_x + lat_s x, lat_y + lat_s y) of the
+  // opts.width x opts.height image. The ESS coverage blocks are compact blocks too.
+  int out_w = 0;
+  int lat_s = 1, lat_x = 0, lat_y = 0;
 };
 
 inline constexpr int kCoverageBlock = 4;  // pixels; every SIMD packet lies inside one block

@@ -279,13 +279,13 @@ void tile_scalar(const KernelContext& c, const Tile& tile, float* out, TileStats
   RaySetup r;
   for (int py = tile.y0; py < tile.y1; ++py)
     for (int px = tile.x0; px < tile.x1; ++px) {
-      setup_ray(c, px, py, r);
+      setup_ray(c, c.lat_x + c.lat_s * px, c.lat_y + c.lat_s * py, r);
       RayState st;
       if (r.hit) {
         stats.nominal += r.nominal;
         stats.samples += trace_ray_scalar(c, r, st);
       }
-      store_pixel(out, c.opts.width, px, py, st);
+      store_pixel(out, c.out_w, px, py, st);
     }
 }
 
@@ -327,7 +327,7 @@ void tile_reference(const KernelContext& c, const Tile& tile, float* out, TileSt
   for (int py = tile.y0; py < tile.y1; ++py)
     for (int px = tile.x0; px < tile.x1; ++px) {
       Vec3 o, d;
-      c.camera.ray(px, py, c.opts.width, c.opts.height, o, d);
+      c.camera.ray(c.lat_x + c.lat_s * px, c.lat_y + c.lat_s * py, c.opts.width, c.opts.height, o, d);
       double ov[3], dv[3];
       for (int a = 0; a < 3; ++a) ov[a] = (o[a] - c.box_min[a]) / c.spacing[a], dv[a] = d[a] / c.spacing[a];
       double t_in, t_out;
@@ -350,7 +350,7 @@ void tile_reference(const KernelContext& c, const Tile& tile, float* out, TileSt
           trans *= 1 - alpha;
         }
       }
-      float* p = out + (size_t(py) * c.opts.width + px) * 4;
+      float* p = out + (size_t(py) * c.out_w + px) * 4;
       p[0] = float(col[0]), p[1] = float(col[1]), p[2] = float(col[2]), p[3] = float(1 - trans);
     }
 }
@@ -409,7 +409,8 @@ bool ess_coverage_plan(const KernelContext& c, Coverage& cov, int parts) {
       for (int a = 0; a < 3; ++a) p[a] = c.box_min[a] + g[a] * double(cov.cell) * c.spacing[a];
       if (!(dot(p - cam.position, cov.r_l) > 1e-9)) return false;
     }
-  cov.bw = (W + kCoverageBlock - 1) / kCoverageBlock, cov.bh = (H + kCoverageBlock - 1) / kCoverageBlock;
+  const int cw = (W - c.lat_x + c.lat_s - 1) / c.lat_s, ch = (H - c.lat_y + c.lat_s - 1) / c.lat_s;
+  cov.bw = (cw + kCoverageBlock - 1) / kCoverageBlock, cov.bh = (ch + kCoverageBlock - 1) / kCoverageBlock;
   cov.parts = std::max(1, parts);
   cov.ranges.resize(size_t(cov.parts) * size_t(cov.bw) * size_t(cov.bh) * 2);
   if (cov.lattice.size() < size_t(cov.parts)) cov.lattice.resize(size_t(cov.parts));
@@ -479,10 +480,13 @@ void ess_coverage_part(const KernelContext& c, Coverage& cov, int part) {
           t_lo = length(q - cam.position);
         }
         const float tl = float(t_lo - 1e-5 * std::abs(t_lo) - 1e-6), th = float(t_hi + 1e-5 * std::abs(t_hi) + 1e-6);
-        const int bx0 = std::max(0, int(std::floor((lo_x - 1.0) / kCoverageBlock)));
-        const int bx1 = std::min(bw - 1, int(std::floor((hi_x + 1.0) / kCoverageBlock)));
-        const int by0 = std::max(0, int(std::floor((lo_y - 1.0) / kCoverageBlock)));
-        const int by1 = std::min(bh - 1, int(std::floor((hi_y + 1.0) / kCoverageBlock)));
+        // The blocks of compact pixels whose camera pixels the padded rectangle reaches (with
+        // the lattice, compact x = (camera x - lat_x) / lat_s; floor() keeps it conservative).
+        const double ls = c.lat_s, lat_x = c.lat_x, lat_y = c.lat_y;
+        const int bx0 = std::max(0, int(std::floor((lo_x - 1.0 - lat_x) / ls / kCoverageBlock)));
+        const int bx1 = std::min(bw - 1, int(std::floor((hi_x + 1.0 - lat_x) / ls / kCoverageBlock)));
+        const int by0 = std::max(0, int(std::floor((lo_y - 1.0 - lat_y) / ls / kCoverageBlock)));
+        const int by1 = std::min(bh - 1, int(std::floor((hi_y + 1.0 - lat_y) / ls / kCoverageBlock)));
         for (int by = by0; by <= by1; ++by)
           for (int bx = bx0; bx <= bx1; ++bx) {
             float* e = &ranges[(size_t(by) * bw + bx) * 2];
@@ -509,6 +513,10 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
   if (opts.method == Method::preint_full && scene.tables->full.empty())
     throw Error("preint-full needs a scene baked with its 2D table");
   if (!(opts.ert >= 0 && opts.ert < 1)) throw Error("early ray termination threshold must be in [0, 1)");
+  if (opts.lattice_stride < 1 || opts.lattice_x < 0 || opts.lattice_y < 0 || opts.lattice_x >= opts.lattice_stride ||
+      opts.lattice_y >= opts.lattice_stride || opts.lattice_x >= opts.width || opts.lattice_y >= opts.height)
+    throw Error("pixel lattice offsets must lie in [0, stride) and inside the image");
+  const int out_w = opts.lattice_width(), out_h = opts.lattice_height();
 
   const PreparedVolume& pv = *scene.volume;
   const Volume& v = pv.volume();
@@ -534,6 +542,8 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
   }
   c.step = c.tables->step;
   make_ray_frame(c);
+  c.out_w = out_w;
+  c.lat_s = opts.lattice_stride, c.lat_x = opts.lattice_x, c.lat_y = opts.lattice_y;
   c.ert = opts.ert;
   c.threshold = opts.threshold_skip ? c.tables->threshold_coord : -1.0f;
   c.table_top = float(c.tables->size - 1);
@@ -556,9 +566,9 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
     }
   }
 
-  if (out.width != opts.width || out.height != opts.height) out.resize(opts.width, opts.height);
-  const int tiles_x = (opts.width + kTileSize - 1) / kTileSize;
-  const int tiles_y = (opts.height + kTileSize - 1) / kTileSize;
+  if (out.width != out_w || out.height != out_h) out.resize(out_w, out_h);
+  const int tiles_x = (out_w + kTileSize - 1) / kTileSize;
+  const int tiles_y = (out_h + kTileSize - 1) / kTileSize;
   const int threads = opts.threads > 0 ? std::min(opts.threads, pool_.max_threads()) : pool_.max_threads();
   // The ESS coverage is the frame's first phase, one part per thread.
   int coverage_parts = 0;
@@ -584,7 +594,7 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
     }
     Tile t;
     t.x0 = (index % tiles_x) * kTileSize, t.y0 = (index / tiles_x) * kTileSize;
-    t.x1 = std::min(t.x0 + kTileSize, opts.width), t.y1 = std::min(t.y0 + kTileSize, opts.height);
+    t.x1 = std::min(t.x0 + kTileSize, out_w), t.y1 = std::min(t.y0 + kTileSize, out_h);
     TileStats ts;
     kernel(c, t, pixels, ts);
     sl.samples += ts.samples, sl.nominal += ts.nominal;

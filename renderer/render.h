@@ -53,6 +53,15 @@ struct RenderOptions {
   // Count stats.nominal_samples (0 when off). It needs every ray's box intersection, which
   // packets that ESS clears as a whole need for nothing else: off, they are not set up at all.
   bool nominal = true;
+  // Pixel lattice: render only the pixels (lattice_x + lattice_stride i, lattice_y +
+  // lattice_stride j) of the width x height camera image, into a compact frame of
+  // ceil((width - lattice_x) / stride) x ceil((height - lattice_y) / stride) pixels (0 <= x, y <
+  // stride). Every ray is built from its full-image pixel coordinate by the full render's float
+  // operations, so a lattice pixel is bit-identical to that pixel of the full render (progressive
+  // refinement casts each ray once, ui/refinement.h). Stride 1 is the plain render.
+  int lattice_stride = 1, lattice_x = 0, lattice_y = 0;
+  int lattice_width() const { return (width - lattice_x + lattice_stride - 1) / lattice_stride; }
+  int lattice_height() const { return (height - lattice_y + lattice_stride - 1) / lattice_stride; }
 };
 
 // Premultiplied colour and opacity (= 1 - translucency) per pixel, row 0 at the top.
@@ -62,6 +71,12 @@ struct Frame {
   void resize(int w, int h) {
     width = w, height = h;
     rgba.assign(size_t(w) * size_t(h) * 4, 0.0f);
+  }
+  // Sets the size without clearing the pixels (a renderer overwrites them all): frames reused
+  // across renders cost no zero-fill.
+  void reshape(int w, int h) {
+    width = w, height = h;
+    rgba.resize(size_t(w) * size_t(h) * 4);
   }
   const float* pixel(int x, int y) const { return &rgba[(size_t(y) * width + x) * 4]; }
 };

@@ -27,6 +27,7 @@ tauview_test(volume_io_test SOURCES volume_io_test.cpp LABELS unit)
 tauview_test(render_test SOURCES render_test.cpp LABELS render threads)
 tauview_test(thread_pool_test SOURCES thread_pool_test.cpp LABELS unit threads)
 tauview_test(render_alloc_test SOURCES render_alloc_test.cpp LABELS render)
+tauview_test(render_lattice_test SOURCES render_lattice_test.cpp LABELS render)
 tauview_test(image_io_test SOURCES image_io_test.cpp LABELS unit)
 tauview_test(cli_progress_test SOURCES cli_progress_test.cpp LABELS unit LIBS tauview_cli)
 

@@ -354,7 +354,11 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
   const F zero = fset(0.0f), one = fset(1.0f);
   // Pixel coordinates from constant lane offsets: building them with scalar stores and one
   // vector load stalled on store forwarding.
-  const F px = fset(float(px0)) + fload(kLaneDx.v), py = fset(float(py0)) + fload(kLaneDy.v);
+  // With the pixel lattice, the camera pixel lat_x + lat_s (px0 + lane): integers, exact in
+  // float, so the rays below are the full render's to the bit.
+  const F ls = fset(float(c.lat_s));
+  const F px = fset(float(c.lat_x + c.lat_s * px0)) + fload(kLaneDx.v) * ls;
+  const F py = fset(float(c.lat_y + c.lat_s * py0)) + fload(kLaneDy.v) * ls;
   F o[3], d[3];
   if constexpr (Ortho) {
     for (int a = 0; a < 3; ++a) o[a] = (fset(f.a[a]) + px * fset(f.b[a])) + py * fset(f.c[a]), d[a] = fset(f.dir[a]);
@@ -448,7 +452,7 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
   alignas(64) float res_r[W], res_g[W], res_b[W], res_t[W];
   uint64_t samples = 0;
   double nominal = 0;
-  const int width = c.opts.width;
+  const int width = c.out_w;
   // Only the redundant layouts (8x or 16x the plain bytes) gained from it when measured; for
   // plain volumes the four corner rows would need four prefetches per lane, which cost more.
   const bool prefetch = (S == Store::red8 || S == Store::red16) &&
