@@ -3,6 +3,8 @@
 # end-to-end test drives the real viewer in an Xvfb window.
 tauview_test(tf_editor_test SOURCES tf_editor_test.cpp LABELS unit LIBS tauview_viewer_model)
 tauview_test(ui_arcball_test SOURCES ui_arcball_test.cpp LABELS unit LIBS tauview_viewer_model)
+tauview_test(ui_frame_governor_test SOURCES ui_frame_governor_test.cpp LABELS unit LIBS tauview_viewer_model)
+tauview_test(ui_render_loop_test SOURCES ui_render_loop_test.cpp LABELS threads LIBS tauview_viewer_model)
 tauview_test(ui_render_size_test SOURCES ui_render_size_test.cpp LABELS unit LIBS tauview_viewer_model)
 tauview_test(ui_status_line_test SOURCES ui_status_line_test.cpp LABELS unit LIBS tauview_viewer_model)
 tauview_test(ui_tf_presets_test SOURCES ui_tf_presets_test.cpp LABELS unit render LIBS tauview_viewer_model)

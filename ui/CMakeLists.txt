@@ -4,6 +4,9 @@
 # [SECTION] Viewer model: TF editor, arcball, render thread, scene building, loading (no GL)
 add_library(tauview_viewer_model STATIC
   arcball.cpp
+  frame_governor.cpp
+  refinement.cpp
+  render_loop.cpp
   render_settings.cpp
   render_thread.cpp
   scene_builder.cpp

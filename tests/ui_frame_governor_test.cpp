@@ -1,0 +1,141 @@
+// The frame-time governor against a fake renderer whose time is fixed + per pixel (no clock:
+// the test computes each frame's time and reports it), docs/viewer.md "What adapts".
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "frame_governor.h"
+
+using namespace tauview::ui;
+
+namespace {
+
+// A frame of w x h pixels at step factor f costs fixed + per_px * w * h / f.
+struct FakeRenderer {
+  double fixed_ms, per_px_ms;
+  double ms(const GovernorChoice& c, int full_w, int full_h) const {
+    int w, h;
+    FrameGovernor::scaled_size(full_w, full_h, c.scale, w, h);
+    return fixed_ms + per_px_ms * double(w) * double(h) / c.step_factor;
+  }
+};
+
+// Runs n governed frames; returns their times.
+std::vector<double> run(FrameGovernor& g, const FakeRenderer& r, int n, int w = 875, int h = 756,
+                        std::vector<GovernorChoice>* choices = nullptr) {
+  std::vector<double> t;
+  for (int i = 0; i < n; ++i) {
+    const GovernorChoice c = g.next(w, h);
+    if (choices) choices->push_back(c);
+    const double ms = r.ms(c, w, h);
+    int sw, sh;
+    FrameGovernor::scaled_size(w, h, c.scale, sw, sh);
+    g.report(double(sw) * sh, c.step_factor, ms);
+    t.push_back(ms);
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST(CostModel, FitsFixedPlusPerPixelExactly) {
+  CostModel m;
+  m.add(1000, 3 + 0.01 * 1000);
+  m.add(4000, 3 + 0.01 * 4000);
+  EXPECT_NEAR(m.fixed_ms(), 3.0, 1e-9);
+  EXPECT_NEAR(m.per_pixel_ms(), 0.01, 1e-12);
+  EXPECT_NEAR(m.work_for(23), 2000, 1e-6);
+  EXPECT_EQ(CostModel().work_for(10), 0);  // no model: no work
+}
+
+TEST(FrameGovernor, SettlesWithinFifteenPercentOfTheBudgetInFiveFrames) {
+  // bonsai-like: 256 ms for the full 875x756 image, 2 ms fixed; and a cheap, fixed-heavy case.
+  for (const FakeRenderer r : {FakeRenderer{2, 254.0 / (875 * 756)}, FakeRenderer{8, 60.0 / (875 * 756)}}) {
+    FrameGovernor g;
+    g.begin_interaction(875, 756);
+    const std::vector<double> t = run(g, r, 12);
+    const double budget = g.settings().budget_ms();
+    for (size_t i = 4; i < t.size(); ++i) EXPECT_NEAR(t[i], budget, 0.15 * budget) << "frame " << i;
+  }
+}
+
+TEST(FrameGovernor, DoesNotOscillateUnderNoise) {
+  // +-5% alternating noise on every frame: once settled, the scale stays put.
+  FrameGovernor g;
+  g.begin_interaction(875, 756);
+  const FakeRenderer r{2, 254.0 / (875 * 756)};
+  std::vector<double> scales;
+  for (int i = 0; i < 40; ++i) {
+    const GovernorChoice c = g.next(875, 756);
+    int w, h;
+    FrameGovernor::scaled_size(875, 756, c.scale, w, h);
+    g.report(double(w) * h, c.step_factor, r.ms(c, 875, 756) * (i % 2 ? 1.05 : 0.95));
+    scales.push_back(c.scale);
+  }
+  int changes = 0;
+  for (size_t i = 6; i < scales.size(); ++i) changes += scales[i] != scales[i - 1];
+  EXPECT_EQ(changes, 0);
+}
+
+TEST(FrameGovernor, StartsFromTheScaleTheLastInteractionEndedWith) {
+  FrameGovernor g;
+  const FakeRenderer r{2, 254.0 / (875 * 756)};
+  g.begin_interaction(875, 756);
+  run(g, r, 8);
+  const double ended = g.current().scale;
+  EXPECT_LT(ended, 0.5);
+  g.end_interaction();
+  // Refinement renders (full-size pieces) feed the model in between; the scale stays.
+  g.report(875.0 * 756 / 16, 1, r.fixed_ms + r.per_px_ms * 875 * 756 / 16);
+  g.begin_interaction(875, 756);
+  EXPECT_EQ(g.current().scale, ended);
+  EXPECT_EQ(g.next(875, 756).scale, ended);
+}
+
+TEST(FrameGovernor, StepGrowsOnlyAtTheFloor) {
+  // Expensive enough that even the floor misses the budget (1 s for the full image, 90 ms at
+  // scale 0.3), not so much that 4x the step misses it too.
+  const FakeRenderer r{1, 1000.0 / (875 * 756)};
+  FrameGovernor g;
+  g.begin_interaction(875, 756);
+  std::vector<GovernorChoice> cs;
+  const std::vector<double> t = run(g, r, 10, 875, 756, &cs);
+  for (const GovernorChoice& c : cs) {
+    if (c.step_factor > 1) {
+      EXPECT_EQ(c.scale, g.settings().scale_floor);
+    }
+  }
+  EXPECT_EQ(cs.back().scale, g.settings().scale_floor);
+  EXPECT_GT(cs.back().step_factor, 1);
+  EXPECT_LE(t.back(), 1.05 * g.settings().budget_ms());
+  // Cheap: full scale, never a larger step.
+  FrameGovernor cheap;
+  cheap.begin_interaction(875, 756);
+  cs.clear();
+  run(cheap, FakeRenderer{1, 10.0 / (875 * 756)}, 10, 875, 756, &cs);
+  for (const GovernorChoice& c : cs) EXPECT_EQ(c.step_factor, 1);
+  EXPECT_EQ(cs.back().scale, 1);
+}
+
+TEST(FrameGovernor, TargetFpsAndOffSwitch) {
+  const FakeRenderer r{2, 254.0 / (875 * 756)};
+  for (double fps : {15.0, 60.0}) {
+    GovernorSettings s;
+    s.target_fps = fps;
+    FrameGovernor g(s);
+    g.begin_interaction(875, 756);
+    const std::vector<double> t = run(g, r, 8);
+    EXPECT_NEAR(t.back(), 1000 / fps, 0.15 * 1000 / fps) << fps;
+  }
+  GovernorSettings off;
+  off.enabled = false;
+  FrameGovernor g(off);
+  g.begin_interaction(875, 756);
+  std::vector<GovernorChoice> cs;
+  run(g, r, 4, 875, 756, &cs);
+  for (const GovernorChoice& c : cs) {
+    EXPECT_EQ(c.scale, 1);
+    EXPECT_EQ(c.step_factor, 1);
+  }
+}

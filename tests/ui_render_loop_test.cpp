@@ -1,0 +1,276 @@
+// The interactive render loop (ui/render_loop.h) with the real renderer on a small built-in
+// volume: refinement's final image equals one full render to the bit (memcmp), every shown
+// refinement image has at least the exact pixels of the one before, input cancels refinement
+// and goes back to governed frames, the governor's off switch, and the refinement plan.
+// Threaded (label threads: runs under TSan). Speed is not asserted.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstring>
+#include <mutex>
+#include <vector>
+
+#include "refinement.h"
+#include "render_loop.h"
+#include "scene_builder.h"
+#include "test_util.h"
+
+using namespace tauview;
+using namespace tauview::ui;
+
+namespace {
+
+// Every published frame, in order (the loop's thread appends through on_publish).
+struct Recorder {
+  std::mutex mutex;
+  std::vector<DisplayFrame> frames;
+  std::atomic<RenderLoop*> loop{nullptr};
+  void on_publish() {
+    RenderLoop* l = loop.load();
+    if (!l) return;
+    DisplayFrame f = l->latest();
+    std::lock_guard<std::mutex> lock(mutex);
+    frames.push_back(std::move(f));
+  }
+  std::vector<DisplayFrame> take() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return std::move(frames);
+  }
+};
+
+ViewState view_of(const BuiltScene& b, int w, int h, double azimuth, Method method = Method::preint) {
+  ViewState v;
+  v.scene = b.scene;
+  OrbitParams o;
+  o.azimuth_deg = azimuth, o.elevation_deg = 15;
+  v.camera = orbit_camera(o, b.scene->volume->volume().bounding_radius());
+  v.options.threads = 2;
+  v.options.method = method;
+  v.view_w = w, v.view_h = h;
+  return v;
+}
+
+BuiltScene spheres_scene(Method m = Method::preint) {
+  SceneParams p;
+  p.method = m;
+  p.threshold = 20.0;
+  return build_scene(test::spheres(), default_tf(test::spheres()->volume()), p);
+}
+
+Frame reference_of(const ViewState& v) {
+  RenderOptions o = v.options;
+  o.width = v.view_w, o.height = v.view_h;
+  Frame f;
+  Renderer r(2);
+  r.render(*v.scene, v.camera, o, f);
+  return f;
+}
+
+// Pixels of a full-size image equal to the reference's to the bit.
+size_t exact_pixels(const Frame& got, const Frame& ref) {
+  if (got.width != ref.width || got.height != ref.height) return 0;
+  size_t n = 0;
+  for (size_t p = 0; p < size_t(ref.width) * ref.height; ++p)
+    n += std::memcmp(&got.rgba[p * 4], &ref.rgba[p * 4], 4 * sizeof(float)) == 0;
+  return n;
+}
+
+}  // namespace
+
+TEST(RefinementPlan, NestedGridsCoverEveryPixelOnce) {
+  for (auto [w, h] : {std::pair{61, 47}, {8, 8}, {875, 756}}) {
+    CostModel slow;  // 2 s for the full image: chunks split until each fits 35 ms
+    slow.add(1000, 3.0), slow.add(4000, 12.0);
+    for (const CostModel& m : {CostModel(), slow}) {
+      const std::vector<LatticeChunk> plan = plan_refinement(w, h, m, 35);
+      std::vector<int> hits(size_t(w) * h, 0);
+      for (const LatticeChunk& c : plan) {
+        for (int j = 0; j < c.height(h); ++j)
+          for (int i = 0; i < c.width(w); ++i) ++hits[size_t(c.y + c.stride * j) * w + c.x + c.stride * i];
+        if (m.ready()) {
+          EXPECT_LE(m.predict(double(c.width(w)) * c.height(h)), 35.0) << c.stride;
+        }
+      }
+      for (int n : hits) ASSERT_EQ(n, 1);
+      EXPECT_GE(plan.front().stride, 4);
+    }
+  }
+}
+
+TEST(RefineImage, InterpolatesFromTheFinestCompleteGridAndEndsExact) {
+  const int w = 13, h = 9;
+  Frame full;
+  full.resize(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < 4; ++k) full.rgba[(size_t(y) * w + x) * 4 + k] = float(x + 100 * y + k) / 1024.0f;
+  RefineImage img;
+  img.reset(w, h, std::make_shared<Frame>());
+  size_t last_exact = 0;
+  for (const LatticeChunk& c : plan_refinement(w, h, CostModel(), 35)) {
+    Frame compact;
+    compact.resize(c.width(w), c.height(h));
+    for (int j = 0; j < compact.height; ++j)
+      for (int i = 0; i < compact.width; ++i)
+        std::memcpy(&compact.rgba[(size_t(j) * compact.width + i) * 4], full.pixel(c.x + c.stride * i, c.y + c.stride * j),
+                    16);
+    img.add(c, compact);
+    EXPECT_GT(img.exact_pixels(), last_exact);
+    last_exact = img.exact_pixels();
+    ASSERT_GT(img.complete_stride(), 0);
+    Frame shown;
+    img.compose(shown);
+    // The test image is linear in x and y: bilinear interpolation away from the right and bottom
+    // edges (where the last grid point repeats) reproduces it.
+    const int g = img.complete_stride();
+    const int gx = ((w - 1) / g) * g, gy = ((h - 1) / g) * g;
+    for (int y = 0; y <= gy; ++y)
+      for (int x = 0; x <= gx; ++x) EXPECT_NEAR(shown.pixel(x, y)[1], full.pixel(x, y)[1], 1e-5f) << x << "," << y;
+  }
+  EXPECT_TRUE(img.complete());
+  EXPECT_EQ(std::memcmp(img.pixels().rgba.data(), full.rgba.data(), full.rgba.size() * 4), 0);
+}
+
+TEST(RenderLoop, RefinementEndsBitIdenticalToAFullRenderAndNeverGetsWorse) {
+  const BuiltScene b = spheres_scene();
+  for (Isa isa : {Isa::scalar, Isa::automatic}) {
+    Recorder rec;
+    RenderLoop loop([&] { rec.on_publish(); });
+    rec.loop = &loop;
+    ViewState v = view_of(b, 150, 122, 30);
+    v.options.isa = isa;
+    v.tag = 5;
+    loop.set_view(v);
+    ASSERT_TRUE(loop.wait_final(60));
+    const Frame ref = reference_of(v);
+    const std::vector<DisplayFrame> frames = rec.take();
+    ASSERT_FALSE(frames.empty());
+    size_t last_exact = 0;
+    double last_fraction = 0;
+    for (const DisplayFrame& f : frames) {
+      ASSERT_TRUE(f.error.empty()) << f.error;
+      ASSERT_NE(f.pass, Pass::interactive);
+      EXPECT_EQ(f.tag, 5u);
+      const size_t exact = exact_pixels(*f.frame, ref);
+      EXPECT_GE(exact, last_exact) << "a refinement image lost exact pixels";
+      EXPECT_GE(f.exact_fraction, last_fraction);
+      last_exact = exact, last_fraction = f.exact_fraction;
+    }
+    EXPECT_EQ(frames.back().pass, Pass::final);
+    EXPECT_GE(frames.size(), 2u) << "a coarse image before the final one";
+    EXPECT_LT(frames.front().exact_fraction, 0.1) << "the first image is the stride-4 grid";
+    EXPECT_EQ(exact_pixels(*frames.back().frame, ref), size_t(ref.width) * ref.height) << isa_name(isa);
+    EXPECT_EQ(loop.latest().frame->width, 150);
+    EXPECT_FALSE(loop.busy());
+  }
+}
+
+TEST(RenderLoop, InteractionGivesGovernedFramesThenAFinalImageOfTheLastView) {
+  const BuiltScene b = spheres_scene();
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); });
+  rec.loop = &loop;
+  loop.set_view(view_of(b, 160, 120, 0));
+  ASSERT_TRUE(loop.wait_final(60));
+  rec.take();
+  ViewState v;
+  for (int i = 0; i <= 12; ++i) {
+    v = view_of(b, 160, 120, 3.0 * i);
+    v.tag = uint64_t(100 + i);
+    const double t = loop.now_ms();
+    loop.interact(i == 0 ? InputPhase::start : InputPhase::move, v, t);
+    std::this_thread::sleep_for(std::chrono::milliseconds(8));
+  }
+  loop.interact(InputPhase::end, v);
+  ASSERT_TRUE(loop.wait_final(60));
+  const std::vector<DisplayFrame> frames = rec.take();
+  int interactive = 0;
+  for (const DisplayFrame& f : frames) {
+    if (f.pass != Pass::interactive) continue;
+    ++interactive;
+    EXPECT_GE(f.input_t_ms, 0);
+    EXPECT_LE(f.input_t_ms, f.publish_t_ms);
+    EXPECT_GE(f.tag, 100u);
+    EXPECT_GT(f.scale, 0);
+    EXPECT_LE(f.scale, 1);
+    int w, h;
+    FrameGovernor::scaled_size(160, 120, f.scale, w, h);
+    EXPECT_EQ(f.frame->width, w);
+    EXPECT_EQ(f.frame->height, h);
+  }
+  EXPECT_GE(interactive, 1);
+  ASSERT_EQ(frames.back().pass, Pass::final);
+  EXPECT_EQ(frames.back().tag, 112u);
+  const Frame ref = reference_of(v);
+  EXPECT_EQ(exact_pixels(*frames.back().frame, ref), size_t(ref.width) * ref.height);
+}
+
+TEST(RenderLoop, InputCancelsRefinementAndGoesBackToGovernedFrames) {
+  // The ground-truth method is slow enough that a refinement is surely in flight.
+  const BuiltScene b = spheres_scene(Method::reference);
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); });
+  rec.loop = &loop;
+  ViewState slow = view_of(b, 200, 160, 10, Method::reference);
+  slow.options.reference_step = 1.0 / 64;
+  slow.tag = 1;
+  loop.set_view(slow);
+  // Wait for the first refinement image, then move.
+  for (int i = 0; i < 6000 && loop.latest().serial == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_GT(loop.latest().serial, 0u);
+  ASSERT_NE(loop.latest().pass, Pass::final) << "the refinement finished before the input came";
+  ViewState moved = view_of(b, 200, 160, 40);  // preint: the governed frames are quick
+  moved.scene = spheres_scene().scene;
+  moved.tag = 2;
+  loop.interact(InputPhase::start, moved);
+  for (int i = 0; i < 60000 && loop.latest().tag != 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_EQ(loop.latest().tag, 2u);
+  EXPECT_EQ(loop.latest().pass, Pass::interactive);
+  EXPECT_GE(loop.cancelled_count(), 1u);
+  EXPECT_GE(loop.latest().cancelled, 1u);
+  loop.interact(InputPhase::end, moved);
+  ASSERT_TRUE(loop.wait_final(60));
+  for (const DisplayFrame& f : rec.take()) EXPECT_FALSE(f.tag == 1 && f.pass == Pass::final);
+}
+
+TEST(RenderLoop, GovernorOffRendersFullQualityAndTheLastFrameIsFinal) {
+  const BuiltScene b = spheres_scene();
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); });
+  rec.loop = &loop;
+  GovernorSettings off;
+  off.enabled = false;
+  loop.set_governor(off);
+  ViewState v = view_of(b, 90, 70, 20);
+  loop.interact(InputPhase::start, v);
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  loop.interact(InputPhase::end, v);
+  ASSERT_TRUE(loop.wait_final(60));
+  const std::vector<DisplayFrame> frames = rec.take();
+  ASSERT_GE(frames.size(), 2u);
+  for (const DisplayFrame& f : frames) {
+    EXPECT_EQ(f.scale, 1);
+    EXPECT_NE(f.pass, Pass::refine);
+  }
+  EXPECT_EQ(frames.back().pass, Pass::final);
+  EXPECT_EQ(frames.back().frame, frames[frames.size() - 2].frame) << "the full-quality frame itself";
+  EXPECT_EQ(exact_pixels(*frames.back().frame, reference_of(v)), size_t(90 * 70));
+}
+
+TEST(RenderLoop, ErrorsArePublishedAndShutdownMidRefinementIsClean) {
+  const BuiltScene b = spheres_scene();
+  {
+    RenderLoop loop;
+    ViewState v = view_of(b, 64, 64, 0);
+    v.options.ert = 2;  // rejected by the renderer
+    loop.set_view(v);
+    ASSERT_TRUE(loop.wait_final(60));
+    EXPECT_FALSE(loop.latest().error.empty());
+  }
+  {
+    RenderLoop loop;
+    ViewState v = view_of(spheres_scene(Method::reference), 300, 300, 0, Method::reference);
+    loop.set_view(v);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }  // destroyed while refining: cancels at the next tile and joins
+}

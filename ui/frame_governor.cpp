@@ -1,0 +1,95 @@
+#include "frame_governor.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tauview::ui {
+
+void CostModel::add(double work, double ms) {
+  if (!(work > 0) || !(ms >= 0) || !std::isfinite(ms)) return;
+  sw_ = kDecay * sw_ + 1;
+  sx_ = kDecay * sx_ + work;
+  sy_ = kDecay * sy_ + ms;
+  sxx_ = kDecay * sxx_ + work * work;
+  sxy_ = kDecay * sxy_ + work * ms;
+  ++frames_;
+  const double mx = sx_ / sw_, my = sy_ / sw_;
+  const double var = sxx_ / sw_ - mx * mx;
+  // Frame sizes that differ by under ~3% carry no information on the split between the parts.
+  if (var > 1e-3 * mx * mx) {
+    const double slope = (sxy_ / sw_ - mx * my) / var;
+    const double icept = my - slope * mx;
+    if (slope > 0 && icept >= 0) {
+      fixed_ = icept, per_pixel_ = slope;
+      return;
+    }
+    // Noise made the fit unphysical (a negative part): fall through to the proportional one.
+  }
+  fixed_ = std::clamp(fixed_, 0.0, 0.9 * my);
+  per_pixel_ = (my - fixed_) / mx;
+}
+
+double CostModel::work_for(double ms) const {
+  if (!(per_pixel_ > 0)) return 0;
+  return std::max(0.0, (ms - fixed_) / per_pixel_);
+}
+
+void FrameGovernor::scaled_size(int full_w, int full_h, double scale, int& w, int& h) {
+  w = std::max(8, int(std::lround(full_w * scale)));
+  h = std::max(8, int(std::lround(full_h * scale)));
+}
+
+GovernorChoice FrameGovernor::choose(int full_w, int full_h) const {
+  if (!settings_.enabled) return {1, 1};
+  if (!model_.ready()) return current_;
+  const double budget = settings_.budget_ms();
+  const double full_px = double(full_w) * double(full_h);
+  const double floor = std::clamp(settings_.scale_floor, 0.05, 1.0);
+  const double work = model_.work_for(kAim * budget);
+  GovernorChoice c;
+  if (work >= full_px) return c;  // full quality fits the budget
+  c.scale = std::sqrt(work / full_px);
+  if (c.scale >= floor) return c;
+  // At the floor: a larger sample distance, in quarter steps (rounded up) so that small changes
+  // of the fit do not change it.
+  c.scale = floor;
+  int w, h;
+  scaled_size(full_w, full_h, floor, w, h);
+  const double need = work > 0 ? double(w) * double(h) / work : settings_.max_step_factor;
+  c.step_factor = std::clamp(std::ceil(need * 4.0) / 4.0, 1.0, std::max(1.0, settings_.max_step_factor));
+  return c;
+}
+
+void FrameGovernor::begin_interaction(int full_w, int full_h) {
+  interacting_ = true;
+  if (!settings_.enabled) {
+    current_ = {1, 1};
+  } else if (!have_last_) {
+    current_ = model_.ready() ? choose(full_w, full_h) : GovernorChoice{0.5, 1};
+    have_last_ = true;
+  }
+}
+
+GovernorChoice FrameGovernor::next(int full_w, int full_h) {
+  if (!settings_.enabled) return current_ = {1, 1};
+  if (!have_last_) begin_interaction(full_w, full_h);
+  if (model_.ready()) {
+    int w, h;
+    scaled_size(full_w, full_h, current_.scale, w, h);
+    const double predicted = model_.predict(double(w) * double(h) / current_.step_factor);
+    const double budget = settings_.budget_ms();
+    const bool at_top = current_.scale >= 1 && current_.step_factor <= 1;
+    const bool at_bottom = current_.step_factor >= settings_.max_step_factor;
+    const bool in_band = predicted >= kLow * budget && predicted <= kHigh * budget;
+    // Inside the band, or already at the end the prediction pushes towards: keep.
+    if (!(in_band || (at_top && predicted < kLow * budget) || (at_bottom && predicted > kHigh * budget)))
+      current_ = choose(full_w, full_h);
+  }
+  return current_;
+}
+
+void FrameGovernor::report(double pixels, double step_factor, double ms) {
+  model_.add(pixels / std::max(1.0, step_factor), ms);
+}
+
+}  // namespace tauview::ui

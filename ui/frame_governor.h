@@ -1,0 +1,87 @@
+// The frame-time governor of the interactive render loop (render_loop.h): while the user
+// interacts, it picks the render scale (per axis) and, only once the scale sits at its floor, a
+// larger sample distance, so that a frame costs about the budget (1000 / target fps ms).
+//
+// The cost model is fitted to the measured render times: ms = fixed + per_pixel * pixels /
+// step_factor (a larger sample distance takes proportionally fewer samples per ray), by a
+// weighted least-squares fit whose old frames decay (volumes, TFs and the machine's load change
+// as the user works). With one distinct frame size only, the fixed part keeps its last estimate.
+//
+// Why hysteresis: a scale chosen from a noisy fit would change every frame, and the image would
+// shimmer. The governor keeps its scale while the predicted time stays inside a dead band
+// around the budget ([kLow, kHigh] x budget) and otherwise aims at kAim x budget.
+//
+// Plain code without clocks or threads: the caller measures and reports.
+#pragma once
+
+#include <cstdint>
+
+namespace tauview::ui {
+
+struct GovernorSettings {
+  bool enabled = true;        // off: every frame at full quality (scale 1, step factor 1)
+  double target_fps = 30;     // the View menu offers 15, 30 and 60
+  double scale_floor = 0.3;   // per axis; below it the sample distance grows instead
+  double max_step_factor = 4; // the largest sample distance, in multiples of the scene's
+  double budget_ms() const { return 1000.0 / target_fps; }
+};
+
+// ms = fixed + per_pixel * work, work = pixels / step_factor: an exponentially weighted
+// least-squares fit (each new frame weighs 1, older ones decay by kDecay per frame).
+class CostModel {
+ public:
+  static constexpr double kDecay = 0.8;
+  void add(double work, double ms);
+  double predict(double work) const { return fixed_ + per_pixel_ * work; }
+  // The work that costs `ms` (0 when even the fixed part exceeds it).
+  double work_for(double ms) const;
+  bool ready() const { return frames_ > 0; }
+  double fixed_ms() const { return fixed_; }
+  double per_pixel_ms() const { return per_pixel_; }
+  void reset() { *this = CostModel(); }
+
+ private:
+  double sw_ = 0, sx_ = 0, sy_ = 0, sxx_ = 0, sxy_ = 0;
+  double fixed_ = 0, per_pixel_ = 0;
+  uint64_t frames_ = 0;
+};
+
+struct GovernorChoice {
+  double scale = 1;        // per axis, in (0, 1]; 1 = the full-quality image size
+  double step_factor = 1;  // the sample distance in multiples of the scene's (>= 1)
+};
+
+class FrameGovernor {
+ public:
+  // The dead band and the aim, as fractions of the budget.
+  static constexpr double kLow = 0.85, kHigh = 1.05, kAim = 0.95;
+
+  explicit FrameGovernor(GovernorSettings s = {}) : settings_(s) {}
+  void set_settings(const GovernorSettings& s) { settings_ = s; }
+  const GovernorSettings& settings() const { return settings_; }
+
+  // An interaction starts: frames continue from the scale and step the last interaction ended
+  // with (the first interaction starts from the cost model, or at half scale without one).
+  void begin_interaction(int full_w, int full_h);
+  // The size and step of the next interactive frame for a full-quality image of full_w x full_h.
+  GovernorChoice next(int full_w, int full_h);
+  // A measured render (interactive frames and refinement chunks alike feed the model).
+  void report(double pixels, double step_factor, double ms);
+  void end_interaction() { interacting_ = false; }
+  bool interacting() const { return interacting_; }
+  const CostModel& model() const { return model_; }
+  GovernorChoice current() const { return current_; }
+
+  // The render size of a scale (at least 8 x 8, the renderer's tiles).
+  static void scaled_size(int full_w, int full_h, double scale, int& w, int& h);
+
+ private:
+  GovernorChoice choose(int full_w, int full_h) const;
+
+  GovernorSettings settings_;
+  CostModel model_;
+  GovernorChoice current_;
+  bool have_last_ = false, interacting_ = false;
+};
+
+}  // namespace tauview::ui

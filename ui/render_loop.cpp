@@ -1,0 +1,386 @@
+// [SECTION] Public calls (any one caller thread)
+// [SECTION] The loop's thread: choosing the next render
+// [SECTION] Governed interactive frames
+// [SECTION] Progressive refinement
+#include "render_loop.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "error.h"
+#include "frame_pool.h"
+#include "refinement.h"
+
+namespace tauview::ui {
+
+const char* pass_name(Pass p) {
+  switch (p) {
+    case Pass::interactive: return "interactive";
+    case Pass::refine: return "refine";
+    case Pass::final: return "final";
+  }
+  return "?";
+}
+
+namespace {
+
+void full_size(const ViewState& v, int& w, int& h) {
+  const double r = std::clamp(double(v.resolution), 0.01, 1.0);
+  w = std::max(8, int(std::lround(v.view_w * r)));
+  h = std::max(8, int(std::lround(v.view_h * r)));
+}
+
+bool same_camera(const Camera& a, const Camera& b) {
+  for (int i = 0; i < 3; ++i)
+    if (a.position[i] != b.position[i] || a.forward[i] != b.forward[i] || a.right[i] != b.right[i] ||
+        a.up[i] != b.up[i])
+      return false;
+  return a.ortho == b.ortho && a.half_extent == b.half_extent;
+}
+
+// Whether two views give the same full-quality image.
+bool same_image(const ViewState& a, const ViewState& b) {
+  int aw, ah, bw, bh;
+  full_size(a, aw, ah);
+  full_size(b, bw, bh);
+  const RenderOptions &x = a.options, &y = b.options;
+  return a.scene == b.scene && same_camera(a.camera, b.camera) && aw == bw && ah == bh && x.method == y.method &&
+         x.ert == y.ert && x.ess == y.ess && x.threshold_skip == y.threshold_skip && x.threads == y.threads &&
+         x.isa == y.isa && x.layout == y.layout && x.reference_step == y.reference_step;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+// [SECTION] Public calls
+
+RenderLoop::RenderLoop(std::function<void()> on_publish)
+    : on_publish_(std::move(on_publish)), thread_([this] { run(); }) {}
+
+RenderLoop::~RenderLoop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    stop_gen_.fetch_add(1);
+    refine_gen_.fetch_add(1);
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+double RenderLoop::now_ms() const { return ms_since(t0_); }
+
+void RenderLoop::set_view(ViewState v) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    view_ = std::move(v);
+    has_view_ = true;
+    ++view_version_;
+    refine_gen_.fetch_add(1);  // under the lock: the loop reads it with the version it matches
+  }
+  wake_.notify_all();
+}
+
+void RenderLoop::interact(InputPhase phase, ViewState v, double t_ms) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    view_ = std::move(v);
+    has_view_ = true;
+    ++view_version_;
+    last_input_ms_ = t_ms;
+    interacting_ = phase != InputPhase::end;
+    refine_gen_.fetch_add(1);
+  }
+  wake_.notify_all();
+}
+
+void RenderLoop::set_governor(const GovernorSettings& s) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    governor_settings_ = s;
+    governor_dirty_ = true;
+  }
+  wake_.notify_all();
+}
+
+GovernorSettings RenderLoop::governor() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return governor_settings_;
+}
+
+DisplayFrame RenderLoop::latest() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return published_;
+}
+
+bool RenderLoop::busy() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return has_view_ && (interacting_ || final_version_ != view_version_);
+}
+
+bool RenderLoop::wait_final(double timeout_s) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return done_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
+    return stop_ || !has_view_ || (!interacting_ && final_version_ == view_version_);
+  });
+}
+
+void RenderLoop::publish(DisplayFrame f, bool final_for_view, uint64_t version) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    f.publish_t_ms = now_ms();
+    f.cancelled = cancelled_since_publish_;
+    cancelled_since_publish_ = 0;
+    f.serial = published_.serial + 1;
+    if (!f.frame) f.frame = published_.frame;  // an error keeps the last image
+    published_ = std::move(f);
+    if (final_for_view) final_version_ = version;
+  }
+  if (on_publish_) on_publish_();
+  done_.notify_all();
+}
+
+void RenderLoop::count_cancel() {
+  cancelled_.fetch_add(1);
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++cancelled_since_publish_;
+}
+
+// [SECTION] The loop's thread
+
+struct RenderLoop::Worker {
+  explicit Worker(RenderLoop& l) : loop(l) {}
+  RenderLoop& loop;
+  std::unique_ptr<Renderer> renderer;
+  int renderer_threads = -1;
+  FramePool pool;
+  FrameGovernor governor;
+  CostModel refine_cost;          // lattice chunks (their rays are spread out: a cost of their own)
+  bool governor_interacting = false;
+  bool governor_taught = false;      // the first refinement's chunks taught the governor
+  uint64_t interactive_version = 0;  // the view version of the last interactive frame
+  ViewState interactive_view;        // ... and its view
+  std::shared_ptr<const Frame> interactive_frame;
+  bool interactive_full = false;     // ... rendered at full quality
+  double shown_scale = 1;            // the scale of the image on screen
+  bool shown_interactive = false;
+  Frame scratch;                     // refinement chunks (compact frames), reused
+  // The scene at a larger sample distance (governed frames at the scale floor), cached.
+  std::shared_ptr<const Scene> coarse_source, coarse;
+  double coarse_factor = 0;
+
+  Renderer& renderer_for(const RenderOptions& o) {
+    if (!renderer || renderer_threads != o.threads) {
+      renderer = std::make_unique<Renderer>(o.threads);
+      renderer_threads = o.threads;
+    }
+    return *renderer;
+  }
+
+  std::shared_ptr<const Scene> scene_at(const std::shared_ptr<const Scene>& s, double factor) {
+    if (factor <= 1) return s;
+    if (coarse && coarse_source == s && coarse_factor == factor) return coarse;
+    // The tables of a longer segment (pre-integration folds d into them: the opacity
+    // correction); the ESS map only depends on which values are visible, not on d.
+    BakeParams p;
+    p.size = s->tables->size;
+    p.step = double(s->tables->step) * factor;
+    p.threshold = s->threshold;
+    p.window = s->tables->window;
+    p.full_table = !s->tables->full.empty();
+    auto c = std::make_shared<Scene>(*s);
+    c->tables = std::make_shared<BakedTables>(bake_for(s->tf, p, s->volume->volume()));
+    coarse_source = s, coarse = std::move(c), coarse_factor = factor;
+    return coarse;
+  }
+
+  void interactive(const ViewState& v, uint64_t version, double input_t);
+  void refine(const ViewState& v, uint64_t version, uint64_t gen, double input_t);
+};
+
+void RenderLoop::run() {
+  Worker w(*this);
+  for (;;) {
+    ViewState v;
+    uint64_t version = 0, gen = 0;
+    bool interacting = false;
+    double input_t = -1;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      for (;;) {
+        if (stop_) return;
+        if (governor_dirty_) {
+          w.governor.set_settings(governor_settings_);
+          governor_dirty_ = false;
+        }
+        if (!has_view_) {
+          wake_.wait(lock);
+          continue;
+        }
+        if (interacting_) {
+          if (view_version_ != w.interactive_version) break;  // a new state to show
+          const double idle = now_ms() - last_input_ms_;
+          if (idle >= kRestMs) {  // the pointer rests: as a release
+            interacting_ = false;
+            continue;
+          }
+          wake_.wait_for(lock, std::chrono::duration<double, std::milli>(kRestMs - idle));
+          continue;
+        }
+        if (final_version_ != view_version_) break;
+        wake_.wait(lock);
+      }
+      v = view_;
+      version = view_version_;
+      gen = refine_gen_.load();
+      interacting = interacting_;
+      input_t = last_input_ms_;
+    }
+    if (interacting) {
+      w.interactive(v, version, input_t);
+    } else {
+      if (w.governor_interacting) {
+        w.governor.end_interaction();
+        w.governor_interacting = false;
+      }
+      w.refine(v, version, gen, input_t);
+    }
+  }
+}
+
+// [SECTION] Governed interactive frames
+
+void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, double input_t) {
+  int fw, fh;
+  full_size(v, fw, fh);
+  if (!governor_interacting) {
+    governor.begin_interaction(fw, fh);
+    governor_interacting = true;
+  }
+  const GovernorChoice choice = governor.next(fw, fh);
+  int w, h;
+  FrameGovernor::scaled_size(fw, fh, choice.scale, w, h);
+  interactive_version = version;
+  DisplayFrame out;
+  out.pass = Pass::interactive;
+  out.scale = choice.scale;
+  out.step_factor = choice.step_factor;
+  out.input_t_ms = input_t;
+  out.tag = v.tag;
+  try {
+    if (!v.scene) throw Error("no scene to render");
+    const std::shared_ptr<const Scene> scene = scene_at(v.scene, choice.step_factor);
+    RenderOptions o = v.options;
+    o.width = w, o.height = h;
+    o.lattice_stride = 1, o.lattice_x = o.lattice_y = 0;
+    std::shared_ptr<Frame> frame = pool.acquire(w, h);
+    const CancelToken cancel{&loop.stop_gen_, 0};  // moves do not cancel a governed frame
+    const auto t = std::chrono::steady_clock::now();
+    out.stats = renderer_for(o).render(*scene, v.camera, o, *frame, &cancel);
+    out.render_ms = ms_since(t);
+    if (out.stats.cancelled) return loop.count_cancel();
+    governor.report(double(w) * h, choice.step_factor, out.render_ms);
+    governor_taught = true;
+    out.step = scene->tables->step;
+    out.frame = frame;
+    interactive_frame = frame;
+  } catch (const std::exception& e) {
+    out.error = e.what();
+  }
+  interactive_view = v;
+  interactive_full = out.error.empty() && w == fw && h == fh && choice.step_factor <= 1;
+  shown_scale = choice.scale, shown_interactive = true;
+  loop.publish(std::move(out), false, version);
+}
+
+// [SECTION] Progressive refinement
+
+void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t gen, double input_t) {
+  int fw, fh;
+  full_size(v, fw, fh);
+  DisplayFrame out;
+  out.tag = v.tag;
+  out.input_t_ms = input_t;
+  // The governed frame on screen is already the full-quality image of this view: it is final.
+  if (interactive_full && interactive_frame && same_image(v, interactive_view)) {
+    out.frame = interactive_frame;
+    out.step = v.scene->tables->step;
+    out.stats.isa = Isa::scalar;
+    loop.publish(std::move(out), true, version);
+    shown_interactive = false, shown_scale = 1;
+    return;
+  }
+  try {
+    if (!v.scene) throw Error("no scene to render");
+    const Scene& scene = *v.scene;
+    out.step = scene.tables->step;
+    // Chunks leave room in the 50 ms for composing the shown image.
+    const double chunk_ms = 0.7 * kRefineChunkMs;
+    const std::vector<LatticeChunk> plan = plan_refinement(fw, fh, refine_cost, chunk_ms);
+    RefineImage image;
+    image.reset(fw, fh, pool.acquire(fw, fh));
+    const CancelToken cancel{&loop.refine_gen_, gen};
+    const auto t_start = std::chrono::steady_clock::now();
+    double last_shown = 0;
+    int shown_stride = 0;
+    RenderOptions o = v.options;
+    o.width = fw, o.height = fh;
+    Renderer& r = renderer_for(o);
+    for (size_t i = 0; i < plan.size(); ++i) {
+      const LatticeChunk& c = plan[i];
+      o.lattice_stride = c.stride, o.lattice_x = c.x, o.lattice_y = c.y;
+      const auto t = std::chrono::steady_clock::now();
+      out.stats = r.render(scene, v.camera, o, scratch, &cancel);
+      const double ms = ms_since(t);
+      if (out.stats.cancelled) return loop.count_cancel();
+      const double px = double(scratch.width) * scratch.height;
+      refine_cost.add(px, ms);
+      // Until governed frames have taught the governor, the chunks do (its first interaction
+      // then starts near the budget).
+      if (!governor_taught) governor.report(px, 1, ms);
+      image.add(c, scratch);
+      const double now = ms_since(t_start);
+      out.render_ms = now;
+      if (image.complete()) {
+        out.pass = Pass::final;
+        out.frame = image.release();
+        break;
+      }
+      const int stride = image.complete_stride();
+      if (stride == 0) continue;
+      // Shown once at least as sharp as the governed frame on screen (or a chunk after the
+      // release at the latest), then whenever waiting for the next chunk would leave the
+      // image older than a chunk's time, or a finer grid completes.
+      const bool sharp = !shown_interactive || 1.0 / stride >= shown_scale - 1e-9 || now >= kRefineChunkMs;
+      const double next_ms = i + 1 < plan.size()
+                                 ? refine_cost.predict(double(plan[i + 1].width(fw)) * plan[i + 1].height(fh))
+                                 : 0;
+      const bool due = now + next_ms - last_shown > kRefineChunkMs || (shown_stride && stride < shown_stride) ||
+                       shown_stride == 0;
+      if (!sharp || !due) continue;
+      std::shared_ptr<Frame> shown = pool.acquire(fw, fh);
+      image.compose(*shown);
+      DisplayFrame f = out;
+      f.pass = Pass::refine;
+      f.frame = std::move(shown);
+      f.exact_fraction = image.exact_fraction();
+      f.render_ms = ms_since(t_start);
+      loop.publish(std::move(f), false, version);
+      shown_interactive = false, shown_scale = 1.0 / stride;
+      last_shown = ms_since(t_start), shown_stride = stride;
+    }
+  } catch (const std::exception& e) {
+    out.error = e.what();
+    out.frame = nullptr;
+  }
+  governor_taught = true;
+  out.pass = Pass::final;
+  out.exact_fraction = 1;
+  shown_interactive = false, shown_scale = 1;
+  loop.publish(std::move(out), true, version);
+}
+
+}  // namespace tauview::ui

@@ -1,0 +1,140 @@
+// The interactive render loop that the viewer and `tauview bench --scene interactive` both
+// drive (GL-free). The caller says what to show (ViewState: a shared Scene snapshot, a camera,
+// the render options and the view's size) and reports input with timestamps (an interaction
+// starts, continues, ends); the loop's own thread decides what to render next and publishes
+// the newest displayable image of the whole view with what it is (DisplayFrame).
+//
+// What it renders:
+// - While an interaction runs: governed frames (frame_governor.h). Each takes the newest
+//   ViewState when it starts, at the governor's scale and sample distance; a new move does not
+//   cancel the frame in flight (at 120 Hz input no frame would ever finish), the next frame
+//   simply takes the newest state.
+// - When the interaction ends (an `end` event, or no move for kRestMs), and after a change made
+//   without an interaction (set_view): progressive refinement (refinement.h). Coarse-to-fine
+//   passes over a nested pixel grid (stride 4, 2, 1) of the full-quality image, each pixel cast
+//   once (the renderer's pixel lattice gives bit-identical rays), chunked by the cost model so
+//   that a new image appears at least every kRefineChunkMs, the missing pixels interpolated.
+//   The last image (pass `final`) is bit-identical to one Renderer::render of the full image.
+//   A refinement image is shown once it is at least as sharp as the interactive frame on
+//   screen (or kRefineChunkMs after the release at the latest).
+// - Any input (interact() with start or move, or set_view) cancels a refinement at its next
+//   tile (CancelToken) and goes back to governed frames.
+// - With the governor off (GovernorSettings::enabled = false) interactive frames are full
+//   quality and a frame of the final view is final at once.
+//
+// Threads: every public member may be called from any one thread (the UI thread); the loop
+// renders on its own thread with the renderer's worker pool. Published frames are shared and
+// const; the loop reuses its frame buffers only after every reader has dropped them.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "frame_governor.h"
+#include "render.h"
+
+namespace tauview::ui {
+
+// No move for this long counts as a release: the loop refines (a drag that rests).
+inline constexpr double kRestMs = 150;
+// Refinement shows a new image at least this often (its chunks are planned to fit).
+inline constexpr double kRefineChunkMs = 50;
+
+// What to show. The options' width and height are ignored: the full-quality image is
+// view_w x view_h times `resolution` (at least 8 x 8).
+struct ViewState {
+  std::shared_ptr<const Scene> scene;
+  Camera camera;
+  RenderOptions options;
+  int view_w = 0, view_h = 0;  // the view in framebuffer pixels
+  float resolution = 1;        // the Rendering panel's resolution, in (0, 1]
+  uint64_t tag = 0;            // the caller's id, returned with the frames that show it
+};
+
+enum class InputPhase { start, move, end };
+enum class Pass { interactive, refine, final };
+const char* pass_name(Pass p);  // "interactive", "refine", "final"
+
+struct DisplayFrame {
+  // The whole view at frame->width x frame->height (the display stretches it to the view):
+  // interactive frames are scale x the full-quality size, refinement frames are full size.
+  std::shared_ptr<const Frame> frame;  // null until the first frame
+  Pass pass = Pass::final;
+  double scale = 1;            // per axis, of the full-quality size (refine: 1)
+  double step = 0;             // the sample distance rendered (world units)
+  double step_factor = 1;      // ... in multiples of the scene's
+  double exact_fraction = 1;   // refine: the share of pixels cast (the rest interpolated)
+  double render_ms = 0;        // rendering this image: the frame, or the refinement so far
+  double input_t_ms = -1;      // clock time of the newest input it reflects (-1: none)
+  double publish_t_ms = 0;     // clock time it was published
+  uint64_t cancelled = 0;      // renders cancelled since the previous published frame
+  uint64_t serial = 0;         // counts published frames
+  uint64_t tag = 0;            // ViewState::tag of the view it shows
+  RenderStats stats;           // of the last render that went into it
+  std::string error;           // set (and the last frame kept) when a render failed
+};
+
+class RenderLoop {
+ public:
+  // on_publish runs on the loop's thread after each published frame (the viewer wakes its
+  // event loop with it).
+  explicit RenderLoop(std::function<void()> on_publish = {});
+  ~RenderLoop();
+  RenderLoop(const RenderLoop&) = delete;
+  RenderLoop& operator=(const RenderLoop&) = delete;
+
+  // The loop's clock (ms since construction, steady): timestamps for interact().
+  double now_ms() const;
+
+  // A change without an interaction (a menu setting, a new volume, a resize): cancels a
+  // refinement in flight and refines the new view (a governed interaction continues with it).
+  void set_view(ViewState v);
+  // Input at time t_ms (now_ms()) with the view it leads to. start/move: cancel refinement,
+  // render governed frames; end: refine.
+  void interact(InputPhase phase, ViewState v, double t_ms);
+  void interact(InputPhase phase, ViewState v) { interact(phase, std::move(v), now_ms()); }
+
+  void set_governor(const GovernorSettings& s);
+  GovernorSettings governor() const;
+
+  DisplayFrame latest() const;
+  // True while the newest view's final image is not published yet (or an interaction runs).
+  bool busy() const;
+  // Blocks until the newest view's final image is published; false on timeout.
+  bool wait_final(double timeout_s) const;
+  uint64_t cancelled_count() const { return cancelled_.load(); }
+
+ private:
+  struct Worker;  // the loop thread's state (render_loop.cpp)
+  void run();
+  void publish(DisplayFrame f, bool final_for_view, uint64_t version);
+  void count_cancel();
+
+  std::function<void()> on_publish_;
+  const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  std::atomic<uint64_t> refine_gen_{0};  // bumped by input: cancels refinement
+  std::atomic<uint64_t> stop_gen_{0};    // bumped once at shutdown: cancels everything
+  std::atomic<uint64_t> cancelled_{0};
+  mutable std::mutex mutex_;
+  mutable std::condition_variable wake_, done_;
+  // Under mutex_:
+  ViewState view_;
+  uint64_t view_version_ = 0;       // bumps with each set_view/interact
+  uint64_t final_version_ = 0;      // the view version whose final image is published
+  bool has_view_ = false, interacting_ = false, stop_ = false;
+  double last_input_ms_ = -1;       // time of the newest input
+  GovernorSettings governor_settings_;
+  bool governor_dirty_ = false;
+  DisplayFrame published_;
+  uint64_t cancelled_since_publish_ = 0;
+  std::thread thread_;  // last: starts after every member above exists
+};
+
+}  // namespace tauview::ui
