@@ -2,8 +2,10 @@
 add_library(tauview_renderer STATIC
   camera.cpp
   json.cpp
+  lighting.cpp
   prepared_volume.cpp
   render.cpp
+  render_shading.cpp
   tables.cpp
   thread_pool.cpp
   transfer_function.cpp

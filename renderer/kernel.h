@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "alpha.h"
+#include "lighting.h"
 #include "render.h"
 
 namespace tauview {
@@ -53,6 +54,15 @@ struct KernelContext {
   float threshold = -1;  // table coordinate; -1 when off or not skipping
   float table_top = 255;  // size - 1
   float coord_scale = 1, coord_offset = 0;
+  // Shading (lighting.h, kernel_shading.h), when opts.shading.on: gradients from the volume's
+  // shading layout (shaded8/16: value and gradient per voxel; a shaded frame reads its values
+  // there too, whatever opts.layout says), or, where that layout would not fit
+  // opts.gradient_budget, the analytic gradient of each trilinear cell of the samples above.
+  bool shade = false;
+  LightSetup light;
+  const uint32_t* shaded8 = nullptr;
+  const uint64_t* shaded16 = nullptr;
+  float grad_scale[3] = {1, 1, 1};  // cell gradients: voxel -> world units (1 / spacing)
   // ESS screen coverage (SIMD kernels): per block of kCoverageBlock^2 pixels, the range of ray
   // parameters t (world distance along the ray) at which its rays can meet a non-empty
   // macrocell: {t_min, t_max}, empty (t_min > t_max) when the projections of those cells' boxes,

@@ -1,6 +1,7 @@
 #include "prepared_volume.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <mutex>
@@ -104,6 +105,66 @@ const uint16_t* PreparedVolume::redundant16() const {
     build_redundant(volume_, volume_.data16, [&](const uint16_t* c) { out = std::copy(c, c + 8, out); });
   });
   return red16_.get();
+}
+
+namespace {
+
+// Central differences in world units at every voxel (one-sided on the faces), normalised and
+// quantised to `scale` (127 or 32767); emit(index, stored value, qx, qy, qz).
+template <class T, class Emit>
+void build_gradients(const Volume& v, const std::vector<T>& src, float scale, Emit emit) {
+  const int n[3] = {v.dims[0], v.dims[1], v.dims[2]};
+  const size_t stride[3] = {1, size_t(n[0]), size_t(n[0]) * size_t(n[1])};
+  const double inv_sp[3] = {1.0 / v.spacing.x, 1.0 / v.spacing.y, 1.0 / v.spacing.z};
+  for (int z = 0; z < n[2]; ++z)
+    for (int y = 0; y < n[1]; ++y)
+      for (int x = 0; x < n[0]; ++x) {
+        const int p[3] = {x, y, z};
+        const size_t i = v.index(x, y, z);
+        double g[3];
+        for (int a = 0; a < 3; ++a) {
+          const size_t lo = p[a] > 0 ? i - stride[a] : i, hi = p[a] + 1 < n[a] ? i + stride[a] : i;
+          const double span = (p[a] > 0) + (p[a] + 1 < n[a]);
+          g[a] = (double(src[hi]) - double(src[lo])) / span * inv_sp[a];
+        }
+        const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        int q[3] = {0, 0, 0};
+        if (len > 0)
+          for (int a = 0; a < 3; ++a) q[a] = int(std::lround(g[a] / len * scale));
+        emit(i, src[i], q[0], q[1], q[2]);
+      }
+}
+
+}  // namespace
+
+const uint32_t* PreparedVolume::shaded8() const {
+  TAUVIEW_CHECK(!volume_.is16);
+  std::call_once(shaded_once_, [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    shaded8_.reset(static_cast<uint32_t*>(layout_buffer(shaded_bytes())));
+    uint32_t* out = shaded8_.get();
+    build_gradients(volume_, volume_.data8, 127.0f, [&](size_t i, uint8_t s, int qx, int qy, int qz) {
+      out[i] = uint32_t(s) | uint32_t(uint8_t(int8_t(qx))) << 8 | uint32_t(uint8_t(int8_t(qy))) << 16 |
+               uint32_t(uint8_t(int8_t(qz))) << 24;
+    });
+    shaded_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  });
+  return shaded8_.get();
+}
+
+const uint64_t* PreparedVolume::shaded16() const {
+  TAUVIEW_CHECK(volume_.is16);
+  std::call_once(shaded_once_, [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    shaded16_.reset(static_cast<uint64_t*>(layout_buffer(shaded_bytes())));
+    uint64_t* out = shaded16_.get();
+    build_gradients(volume_, volume_.data16, 32767.0f, [&](size_t i, uint16_t s, int qx, int qy, int qz) {
+      out[i] = uint64_t(s) | uint64_t(uint16_t(int16_t(qx))) << 16 | uint64_t(uint16_t(int16_t(qy))) << 32 |
+               uint64_t(uint16_t(int16_t(qz))) << 48;
+    });
+    shaded_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  });
+  return shaded16_.get();
 }
 
 size_t PreparedVolume::redundant_bytes() const {

@@ -45,6 +45,18 @@ class PreparedVolume {
   size_t redundant_bytes() const;
   size_t plain_bytes() const { return volume_.is16 ? volume_.data16.size() * 2 : volume_.data8.size(); }
 
+  // Shading's layout, built on first use (only shaded frames ask for it, so unshaded rendering
+  // pays nothing): per voxel, in the plain order, the stored value and the direction of its
+  // central-difference gradient in world units (one-sided on the faces), quantised to unit
+  // length: 8-bit data as 32 bits (value, then x, y, z as snorm8 x 127), 16-bit data as 64 bits
+  // (value, then x, y, z as snorm16 x 32767). A zero gradient is stored as (0, 0, 0). One
+  // sample's trilinear gather so brings its gradient too; 4 (8) bytes per voxel.
+  const uint32_t* shaded8() const;
+  const uint64_t* shaded16() const;
+  size_t shaded_bytes() const { return volume_.voxel_count() * (volume_.is16 ? 8 : 4); }
+  // How long building the shading layout took (0 before it was built).
+  double shaded_build_ms() const { return shaded_ms_; }
+
  private:
   Volume volume_;
   MacrocellGrid macrocells_;
@@ -55,6 +67,10 @@ class PreparedVolume {
   };
   mutable std::unique_ptr<uint64_t[], FreeBytes> red8_;
   mutable std::unique_ptr<uint16_t[], FreeBytes> red16_;
+  mutable std::once_flag shaded_once_;
+  mutable std::unique_ptr<uint32_t[], FreeBytes> shaded8_;
+  mutable std::unique_ptr<uint64_t[], FreeBytes> shaded16_;
+  mutable double shaded_ms_ = 0;
 };
 
 // Which macrocells the current tables make empty (the TF, with the threshold folded in, is zero

@@ -13,6 +13,7 @@
 
 #include "error.h"
 #include "kernel.h"
+#include "kernel_shading.h"
 
 namespace tauview {
 
@@ -68,7 +69,7 @@ Isa best_isa() {
 
 Scene make_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf, Method method,
                  double step, std::optional<double> threshold, std::optional<DataWindow> window,
-                 int table_size) {
+                 int table_size, bool shade) {
   Scene s;
   BakeParams p;
   p.size = table_size;
@@ -76,6 +77,7 @@ Scene make_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFun
   p.threshold = threshold;
   p.window = window ? *window : default_window(volume->volume());
   p.full_table = method == Method::preint_full;
+  p.moments = shade;
   auto tables = std::make_shared<BakedTables>(bake_for(tf, p, volume->volume()));
   s.ess = std::make_shared<EmptySpaceMap>(classify_macrocells(*volume, *tables));
   s.tables = std::move(tables);
@@ -283,7 +285,7 @@ void tile_scalar(const KernelContext& c, const Tile& tile, float* out, TileStats
       RayState st;
       if (r.hit) {
         stats.nominal += r.nominal;
-        stats.samples += trace_ray_scalar(c, r, st);
+        stats.samples += c.shade ? trace_ray_scalar_shaded(c, r, st) : trace_ray_scalar(c, r, st);
       }
       store_pixel(out, c.opts.width, px, py, st);
     }
@@ -326,6 +328,13 @@ void tile_reference(const KernelContext& c, const Tile& tile, float* out, TileSt
   const int n[3] = {c.nx, c.ny, c.nz};
   for (int py = tile.y0; py < tile.y1; ++py)
     for (int px = tile.x0; px < tile.x1; ++px) {
+      if (c.shade) {
+        double col[3], trans;
+        reference_ray_shaded(c, px, py, col, trans, stats);
+        float* p = out + (size_t(py) * c.opts.width + px) * 4;
+        p[0] = float(col[0]), p[1] = float(col[1]), p[2] = float(col[2]), p[3] = float(1 - trans);
+        continue;
+      }
       Vec3 o, d;
       c.camera.ray(px, py, c.opts.width, c.opts.height, o, d);
       double ov[3], dv[3];
@@ -539,6 +548,7 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
   c.table_top = float(c.tables->size - 1);
   c.coord_scale = c.tables->coord_scale;
   c.coord_offset = c.tables->coord_offset;
+  setup_shading(c);
 
   RenderStats stats;
   TileKernel kernel = tile_scalar;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "camera.h"
+#include "lighting.h"
 #include "prepared_volume.h"
 #include "tables.h"
 #include "thread_pool.h"
@@ -35,10 +36,11 @@ struct Scene {
   std::optional<double> threshold;
 };
 
-// Bakes tables (and the ESS map) for a method: preint-full gets its 2D table.
+// Bakes tables (and the ESS map) for a method: preint-full gets its 2D table, shading (shade)
+// the first-moment table.
 Scene make_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf,
                  Method method, double step, std::optional<double> threshold,
-                 std::optional<DataWindow> window = std::nullopt, int table_size = 256);
+                 std::optional<DataWindow> window = std::nullopt, int table_size = 256, bool shade = false);
 
 struct RenderOptions {
   Method method = Method::preint;
@@ -53,6 +55,11 @@ struct RenderOptions {
   // Count stats.nominal_samples (0 when off). It needs every ray's box intersection, which
   // packets that ESS clears as a whole need for nothing else: off, they are not set up at all.
   bool nominal = true;
+  // Gradient lighting (lighting.h), off by default.
+  Shading shading;
+  // Shading's precomputed gradients (PreparedVolume::shaded8/16) are used up to this many
+  // bytes; above it, the analytic gradient of each trilinear cell (no extra memory).
+  size_t gradient_budget = size_t(4) << 30;
 };
 
 // Premultiplied colour and opacity (= 1 - translucency) per pixel, row 0 at the top.

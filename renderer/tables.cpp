@@ -166,6 +166,7 @@ BakedTables bake(const TransferFunction& tf, const BakeParams& p) {
 
 BakedTables bake_for(const TransferFunction& tf, const BakeParams& p, const Volume& v) {
   BakedTables t = bake(tf, p);
+  if (p.moments) bake_moments(tf, p, t);
   double k = (p.size - 1) / (p.window.hi - p.window.lo);
   t.coord_scale = float(v.value_scale * k);
   t.coord_offset = float((v.value_offset - p.window.lo) * k);

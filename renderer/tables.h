@@ -45,6 +45,7 @@ struct BakeParams {
   std::optional<double> threshold;   // data value; segments with s_max below it are skipped
   DataWindow window;
   bool full_table = false;           // build the 2D self-attenuating table (preint-full)
+  bool moments = false;              // build the first-moment table (shading: lighting.h)
 };
 
 struct BakedTables {
@@ -67,6 +68,10 @@ struct BakedTables {
   std::vector<Rgba> color_tau;
   // preint-full: Engel et al.'s table, [front * size + back] -> {C, alpha} for length d.
   std::vector<Rgba> full;
+  // Shading (interpolated pre-integrated lighting, Lum et al. 2004): the first moment of the
+  // summed table, {M_r, M_g, M_b, M_T}(u) = d * integral_0^u s {c tau, tau}(s) ds, with the
+  // threshold's zeros as in `summed`. Empty unless BakeParams::moments.
+  std::vector<Rgba> moment;
   // cell_prefix[i] = number of cells [j, j+1], j < i, on which any table is non-zero; an ESS
   // value range [a, b] is empty when no cell it reads is non-zero.
   std::vector<uint32_t> cell_prefix;
@@ -79,7 +84,9 @@ struct BakedTables {
 
 // Throws Error when the size is not 256/1024/4096, the step not positive, or the window empty.
 BakedTables bake(const TransferFunction& tf, const BakeParams& p);
-// bake() plus the storage-to-table map of this volume.
+// Fills t.moment for t (built by bake() from the same tf and p).
+void bake_moments(const TransferFunction& tf, const BakeParams& p, BakedTables& t);
+// bake() plus the storage-to-table map of this volume (and the moments when p.moments).
 BakedTables bake_for(const TransferFunction& tf, const BakeParams& p, const Volume& v);
 
 }  // namespace tauview

@@ -612,7 +612,7 @@ void tile(const KernelContext& c, const Tile& t, float* out, TileStats& st) {
   const bool tables_ok = c.opts.method == Method::standard ? kt.point != nullptr && kt.color_tau != nullptr
                          : c.opts.method == Method::preint_full ? kt.full != nullptr && kt.summed != nullptr
                                                                : kt.summed != nullptr;
-  if (!tables_ok || kt.size < 2 || !simd::indices_fit(c)) {
+  if (!tables_ok || kt.size < 2 || !simd::indices_fit(c) || c.shade) {
     tile_scalar(c, t, out, st);
     return;
   }

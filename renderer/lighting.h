@@ -1,0 +1,115 @@
+// Gradient lighting: the light model every method shares (Blinn-Phong, two-sided, one
+// directional light), its per-frame set-up and the float helpers the kernels evaluate it with.
+//
+// A sample's gradient g (world units) gives n = g / |g|; with the light direction l and the
+// half vector h (both unit, world space, pointing away from the surface towards the light and
+// the viewer) its lighting is a diffuse factor D = ka + kd |n.l|, which scales the emitted
+// colour, and a specular term S = ks |n.h|^p, which adds white in proportion to opacity (as
+// VTK's and Lum et al.'s). A zero gradient gives D = ka, S = 0 (ambient only, never NaN).
+// The viewer is at infinity along the view direction, so h is one vector per frame.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+#include "camera.h"
+
+namespace tauview {
+
+// How the pre-integrated methods light a segment (standard lights its point samples).
+//   interpolated: Lum et al. 2004, lighting linear along the segment between its lit front and
+//                 back samples (each sample lit once and reused by the next segment);
+//   constant:     one lighting per segment from the averaged gradient of its two ends.
+enum class SegmentLighting { interpolated, constant };
+const char* segment_lighting_name(SegmentLighting s);
+SegmentLighting parse_segment_lighting(const std::string& name);  // throws Error
+
+struct Shading {
+  bool on = false;
+  // VTK's defaults.
+  double ambient = 0.1, diffuse = 0.7, specular = 0.2, specular_power = 10;
+  // head: a light at the camera that follows it; otherwise fixed in the scene, arriving from
+  // (azimuth, elevation) in degrees in the orbit camera's convention (0, 0: from +z).
+  bool headlight = true;
+  double light_azimuth = 0, light_elevation = 0;
+  SegmentLighting segments = SegmentLighting::interpolated;
+};
+
+// "head" or "fixed:AZ,EL"; throws Error otherwise.
+void parse_light(const std::string& text, Shading& s);
+std::string light_name(const Shading& s);
+// Throws Error for a coefficient outside [0, 10], a power outside [1, 128] or a non-finite angle.
+void validate(const Shading& s);
+
+// The per-frame constants of the light model, in float.
+struct LightSetup {
+  float l[3] = {0, 0, 1}, h[3] = {0, 0, 1};
+  float ka = 0.1f, kd = 0.7f, ks = 0.2f, p = 10;
+};
+LightSetup make_light_setup(const Shading& s, const Camera& cam);
+
+// 2^y for y <= 0 (y >= -126 after clamping): rounding reduction and a degree-6 polynomial of
+// e^(r ln 2), relative error below 2e-7. The SIMD kernels' pow_v() performs the same float
+// operations in the same order.
+inline float exp2_neg(float y) {
+  y = std::max(y, -126.0f);
+  const float n = std::nearbyint(y);
+  const float r = (y - n) * 0.693147180559945f;
+  float q = 1.0f / 720.0f;
+  q = q * r + 1.0f / 120.0f;
+  q = q * r + 1.0f / 24.0f;
+  q = q * r + 1.0f / 6.0f;
+  q = q * r + 0.5f;
+  q = q * r + 1.0f;
+  q = q * r + 1.0f;
+  const uint32_t bits = uint32_t(int32_t(n) + 127) << 23;
+  float two_n;
+  std::memcpy(&two_n, &bits, sizeof two_n);
+  return q * two_n;
+}
+
+// log2(x) for normal x > 0: x = m 2^e with m in [sqrt(1/2), sqrt(2)), ln m by the odd series of
+// atanh in t = (m - 1) / (m + 1) to t^9 (|t| < 0.172: error below 1e-9).
+inline float log2_pos(float x) {
+  uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  int e = int((bits >> 23) & 0xFF) - 127;
+  const uint32_t mb = (bits & 0x7FFFFFu) + 0x3F800000u;
+  float m;
+  std::memcpy(&m, &mb, sizeof m);
+  if (m >= 1.41421356f) m = m * 0.5f, e = e + 1;
+  const float t = (m - 1.0f) / (m + 1.0f), t2 = t * t;
+  float s = 1.0f / 9.0f;
+  s = s * t2 + 1.0f / 7.0f;
+  s = s * t2 + 1.0f / 5.0f;
+  s = s * t2 + 1.0f / 3.0f;
+  s = s * t2 + 1.0f;
+  return float(e) + (2.0f * 1.44269504088896341f) * (t * s);
+}
+
+// x^p for x in [0, 1], p >= 1: exactly 0 below 2^-126 (no denormals, no log of zero).
+inline float pow01(float x, float p) { return x < 1.17549435e-38f ? 0.0f : exp2_neg(p * log2_pos(x)); }
+
+// Below this |g|^2 (gradient in stored units: snorm8 x 127, snorm16 x 32767, or data units for
+// the fallback) a sample counts as having no gradient.
+inline constexpr float kMinGradient2 = 1e-12f;
+
+// The lighting {D, S} of a sample with (unnormalised) gradient g. Scalar reference of the SIMD
+// kernels' light_v(): the same operations in the same order.
+inline void light_sample(const LightSetup& L, const float g[3], float& D, float& S) {
+  const float g2 = (g[0] * g[0] + g[1] * g[1]) + g[2] * g[2];
+  if (!(g2 > kMinGradient2)) {
+    D = L.ka, S = 0;
+    return;
+  }
+  const float inv = 1.0f / std::sqrt(g2);
+  const float nl = std::abs(((g[0] * L.l[0] + g[1] * L.l[1]) + g[2] * L.l[2]) * inv);
+  const float nh = std::min(std::abs(((g[0] * L.h[0] + g[1] * L.h[1]) + g[2] * L.h[2]) * inv), 1.0f);
+  D = L.ka + L.kd * nl;
+  S = L.ks * pow01(nh, L.p);
+}
+
+}  // namespace tauview

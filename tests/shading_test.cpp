@@ -1,0 +1,292 @@
+// Known answers of gradient lighting (lighting.h, kernel_shading.h): a linear ramp (one normal
+// everywhere), the Lambert disc of an opaque sphere, a zero-gradient field, the first-moment
+// weights of a segment, invariances (ESS, threads), and the interpolated lighting's RMSE
+// against the shaded reference beside the constant one's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "kernel_shading.h"
+#include "test_util.h"
+
+namespace tauview {
+namespace {
+
+using test::compare;
+using test::identical;
+using test::prepare;
+
+constexpr Method kTableMethods[] = {Method::standard, Method::preint, Method::preint_simple, Method::preint_exact,
+                                    Method::preint_full};
+
+const char* kTf = R"({"unit_distance": 1.0,
+  "opacity": [[0, 0.0], [60, 0.0], [90, 0.25], [130, 0.05], [180, 0.3], [255, 0.6]],
+  "color": [[0, 0.0, 0.0, 1.0], [90, 0.1, 0.4, 1.0], [130, 0.1, 0.9, 0.3], [180, 1.0, 0.9, 0.1], [255, 1.0, 0.2, 0.1]]})";
+
+RenderOptions opts(Method m, int w = 40, int h = 40) {
+  RenderOptions o;
+  o.method = m;
+  o.width = w, o.height = h;
+  o.ert = 0;
+  o.isa = Isa::scalar;
+  o.threads = 1;
+  o.reference_step = 1.0 / 8;
+  return o;
+}
+
+Shading lit(double ka = 0.1, double kd = 0.7, double ks = 0.2, double p = 10) {
+  Shading s;
+  s.on = true;
+  s.ambient = ka, s.diffuse = kd, s.specular = ks, s.specular_power = p;
+  return s;
+}
+
+// f = 40 + 3x + 2y + z on 24 x 20 x 18 voxels, anisotropic spacing.
+Volume ramp_volume() {
+  Volume v;
+  v.dims = {24, 20, 18};
+  v.spacing = {1.0, 1.5, 0.8};
+  v.data8.resize(v.voxel_count());
+  for (int z = 0; z < v.dims[2]; ++z)
+    for (int y = 0; y < v.dims[1]; ++y)
+      for (int x = 0; x < v.dims[0]; ++x) v.data8[v.index(x, y, z)] = uint8_t(40 + 3 * x + 2 * y + z);
+  v.name = "ramp3";
+  return v;
+}
+
+// {D, S} of normal n (unit) under the light of cam.
+void expected_light(const Shading& sh, const Camera& cam, Vec3 n, double& D, double& S) {
+  const LightSetup L = make_light_setup(sh, cam);
+  const Vec3 l{L.l[0], L.l[1], L.l[2]}, h{L.h[0], L.h[1], L.h[2]};
+  D = sh.ambient + sh.diffuse * std::abs(dot(n, l));
+  S = sh.specular * std::pow(std::abs(dot(n, h)), sh.specular_power);
+}
+
+// [SECTION] Linear ramp: one normal, so shaded = D x unlit colour + S x unlit opacity
+
+TEST(ShadingRamp, EveryMethodIsDTimesColourPlusSTimesOpacity) {
+  const Volume v = ramp_volume();
+  auto pv = prepare(v);
+  const TransferFunction tf = parse_tf(kTf, "tf");
+  // The exact normal (world units: a / spacing) and the one the volume stores (snorm8).
+  const Vec3 g{3.0 / 1.0, 2.0 / 1.5, 1.0 / 0.8};
+  const Vec3 n = normalize(g);
+  const Vec3 nq = normalize(Vec3{std::round(n.x * 127), std::round(n.y * 127), std::round(n.z * 127)});
+  EXPECT_GT(dot(n, nq), 0.9999);
+  for (bool head : {true, false}) {
+    Shading sh = lit();
+    if (!head) sh.headlight = false, sh.light_azimuth = -40, sh.light_elevation = 25;
+    OrbitParams op;
+    op.azimuth_deg = 35, op.elevation_deg = 20;
+    const Camera cam = orbit_camera(op, v.bounding_radius());
+    for (Method m : kAllMethods) {
+      for (double d : {0.5, 0.9}) {
+        Scene s = make_scene(pv, tf, m, d, std::nullopt, std::nullopt, 256, true);
+        RenderOptions o = opts(m, 24, 24);
+        const Frame unlit = test::render(s, cam, o);
+        o.shading = sh;
+        const Frame shaded = test::render(s, cam, o);
+        double D, S;
+        expected_light(sh, cam, m == Method::reference ? n : nq, D, S);
+        float worst = 0, top = 0;
+        for (size_t i = 0; i < unlit.rgba.size(); i += 4) {
+          for (int ch = 0; ch < 3; ++ch) {
+            const double want = D * unlit.rgba[i + ch] + S * unlit.rgba[i + 3];
+            worst = std::max(worst, float(std::abs(shaded.rgba[i + ch] - want)));
+          }
+          worst = std::max(worst, std::abs(shaded.rgba[i + 3] - unlit.rgba[i + 3]));
+          top = std::max(top, unlit.rgba[i + 3]);
+        }
+        EXPECT_GT(top, 0.3f) << method_name(m);
+        // Float rounding only (the stored normal is the same at every voxel).
+        EXPECT_LT(worst, 2e-5f) << method_name(m) << " d " << d << (head ? " headlight" : " fixed light");
+      }
+    }
+  }
+}
+
+// [SECTION] Lambert disc: f = |x - c|^2, an opaque shell under an orthographic headlight
+
+Volume sphere_field(int n) {
+  // 4 |x - c|^2 with c at the centre (half-integer): whole numbers, central differences exact.
+  Volume v;
+  v.dims = {n, n, n};
+  v.is16 = true;
+  v.source_type = SampleType::u16;
+  v.data16.resize(v.voxel_count());
+  const double c = 0.5 * (n - 1);
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x)
+        v.data16[v.index(x, y, z)] = uint16_t(4 * ((x - c) * (x - c) + (y - c) * (y - c) + (z - c) * (z - c)));
+  v.name = "sphere-field";
+  return v;
+}
+
+TEST(ShadingSphere, OpaqueShellIsALambertDisc) {
+  const int n = 40;
+  const double R = 14, f0 = 4 * R * R;
+  auto pv = prepare(sphere_field(n));
+  TransferFunction tf;  // opaque beyond the iso-surface f = f0: the inside of the sphere is empty
+  tf.opacity = {{0, 0.99999}, {f0 - 1, 0.99999}, {f0, 0.0}, {65535, 0.0}};
+  tf.color = {{0, 0.8, 0.6, 0.4}, {65535, 0.8, 0.6, 0.4}};
+  const double col[3] = {0.8, 0.6, 0.4};
+  OrbitParams op;
+  op.ortho = true;
+  const Camera cam = orbit_camera(op, pv->volume().bounding_radius());
+  const Shading sh = lit();
+  const int W = 64;
+  for (bool cell : {false, true})
+    for (Method m : kAllMethods) {
+      // The field rises outwards: the ball inside R is opaque. The window keeps the TF's edge
+      // within one table entry (8 data units, 0.07 voxels at R).
+      Scene s = make_scene(pv, tf, m, 0.25, std::nullopt, DataWindow{0, 2047}, 256, true);
+      RenderOptions o = opts(m, W, W);
+      const Frame unlit = test::render(s, cam, o);
+      o.shading = sh;
+      if (cell) o.gradient_budget = 0;
+      if (cell && m == Method::reference) continue;
+      const Frame f = test::render(s, cam, o);
+      // Pixel centre -> world: the ortho view spans 2 * bounding radius.
+      const double half = pv->volume().bounding_radius();
+      float worst = 0;
+      int counted = 0;
+      for (int py = 0; py < W; ++py)
+        for (int px = 0; px < W; ++px) {
+          const double x = ((px + 0.5) / W * 2 - 1) * half, y = (1 - (py + 0.5) / W * 2) * half;
+          const double r2 = x * x + y * y;
+          if (r2 > 0.64 * R * R) continue;
+          const float* p = f.pixel(px, py);
+          const float* u = unlit.pixel(px, py);
+          if (p[3] < 0.999f) continue;
+          const double cosv = std::sqrt(1 - r2 / (R * R));
+          const double D = sh.ambient + sh.diffuse * cosv, S = sh.specular * std::pow(cosv, sh.specular_power);
+          // The 1D methods' unlit colour lacks self-attenuation (too bright for an opaque
+          // segment), so the disc is D times their unlit colour; the others' unlit colour is c.
+          for (int ch = 0; ch < 3; ++ch) {
+            worst = std::max(worst, float(std::abs(p[ch] - (u[ch] * D + S * u[3]))));
+            if (m == Method::standard || m == Method::preint_full || m == Method::reference)
+              worst = std::max(worst, float(std::abs(p[ch] - (col[ch] * D + S))));
+          }
+          ++counted;
+        }
+      EXPECT_GT(counted, 250) << method_name(m);
+      // Precomputed: the surface is met up to a sample (d = 0.25) inside R; the cell gradient of
+      // a quadratic is off by up to half a voxel along each axis.
+      EXPECT_LT(worst, cell ? 0.05f : 0.02f) << method_name(m) << (cell ? " cell gradients" : "");
+    }
+}
+
+// [SECTION] Zero gradient: ambient only, no NaN
+
+TEST(ShadingZeroGradient, AmbientOnly) {
+  auto pv = prepare(make_constant({17, 17, 17}, 120));
+  const TransferFunction tf = test::constant_tf(0.2, 0.9, 0.5, 0.3);
+  OrbitParams op;
+  op.azimuth_deg = 20;
+  const Camera cam = orbit_camera(op, pv->volume().bounding_radius());
+  for (bool cell : {false, true})
+    for (Method m : kAllMethods) {
+      Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
+      RenderOptions o = opts(m, 16, 16);
+      const Frame unlit = test::render(s, cam, o);
+      o.shading = lit(0.3);
+      if (cell) o.gradient_budget = 0;
+      const Frame shaded = test::render(s, cam, o);
+      float worst = 0;
+      for (size_t i = 0; i < unlit.rgba.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(shaded.rgba[i])) << method_name(m);
+        const float want = i % 4 == 3 ? unlit.rgba[i] : 0.3f * unlit.rgba[i];
+        worst = std::max(worst, std::abs(shaded.rgba[i] - want));
+      }
+      EXPECT_LT(worst, 1e-6f) << method_name(m);
+    }
+}
+
+// [SECTION] The first-moment weights
+
+TEST(ShadingMoments, WeightOfAStepTf) {
+  // Zero opacity below 100, constant above: a segment from 50 to 150 emits on [100, 150] only,
+  // so its back sample's weight is 0.75 (and the front's, from 150 to 50, 0.25).
+  TransferFunction tf;
+  tf.opacity = {{0, 0}, {100, 0}, {100.0001, 0.3}, {255, 0.3}};
+  tf.color = {{0, 1, 1, 1}, {255, 1, 1, 1}};
+  BakeParams p;
+  p.size = 256, p.step = 1.0, p.moments = true;
+  BakedTables t = bake(tf, p);
+  bake_moments(tf, p, t);
+  for (auto [sf, sb, w] : {std::tuple{50.0f, 150.0f, 0.75f}, {150.0f, 50.0f, 0.25f}, {120.0f, 200.0f, 0.5f}}) {
+    const Rgba A = preint_average(t.summed.data(), t.size, std::min(sf, sb), std::max(sf, sb));
+    float B[4];
+    preint_moment(t, sf, sb, A, B);
+    EXPECT_NEAR(B[3] / A.a, w, 2e-3) << sf << " -> " << sb;
+    EXPECT_NEAR(B[0] / A.r, w, 2e-3);
+  }
+  // Equal ends (and ends closer than kMinMomentDelta): the limit 1/2, finite.
+  const Rgba A = preint_average(t.summed.data(), t.size, 180, 180);
+  float B[4];
+  preint_moment(t, 180, 180, A, B);
+  EXPECT_FLOAT_EQ(B[3], 0.5f * A.a);
+}
+
+// [SECTION] Invariances: ESS on/off and 1 vs N threads bit-identical
+
+TEST(ShadingInvariance, EssAndThreadsIdentical) {
+  auto pv = test::spheres();
+  const TransferFunction tf = parse_tf(kTf, "tf");
+  OrbitParams op;
+  op.azimuth_deg = 30, op.elevation_deg = 15;
+  const Camera cam = orbit_camera(op, pv->volume().bounding_radius());
+  for (Method m : kTableMethods)
+    for (auto seg : {SegmentLighting::interpolated, SegmentLighting::constant}) {
+      Scene s = make_scene(pv, tf, m, 0.9, 70.0, std::nullopt, 256, true);
+      RenderOptions o = opts(m, 48, 48);
+      o.shading = lit();
+      o.shading.segments = seg;
+      o.ert = 0.004f;
+      const Frame a = test::render(s, cam, o);
+      o.ess = false;
+      const Frame b = test::render(s, cam, o);
+      o.ess = true, o.threads = 0;
+      const Frame c = test::render(s, cam, o);
+      EXPECT_TRUE(identical(a, b)) << method_name(m) << " ESS";
+      EXPECT_TRUE(identical(a, c)) << method_name(m) << " threads";
+    }
+}
+
+// [SECTION] A semi-transparent shell: RMSE against the shaded reference
+
+TEST(ShadingShell, InterpolatedAtLeastAsGoodAsConstant) {
+  auto pv = prepare(make_builtin("nested-spheres"));
+  TransferFunction tf;  // a thin semi-transparent shell
+  tf.opacity = {{0, 0}, {100, 0}, {128, 0.5}, {156, 0}, {255, 0}};
+  tf.color = {{0, 1, 0.8, 0.5}, {255, 1, 0.8, 0.5}};
+  OrbitParams op;
+  op.azimuth_deg = 25, op.elevation_deg = 10;
+  const Camera cam = orbit_camera(op, pv->volume().bounding_radius());
+  Shading sh = lit();
+  sh.headlight = false, sh.light_azimuth = 60, sh.light_elevation = 30;
+  Scene rs = make_scene(pv, tf, Method::reference, 1.0, std::nullopt);
+  RenderOptions ro = opts(Method::reference, 64, 64);
+  ro.shading = sh;
+  ro.threads = 0;
+  const Frame ref = test::render(rs, cam, ro);
+  for (Method m : {Method::preint_exact, Method::preint}) {
+    std::printf("%-13s %5s %12s %12s\n", method_name(m), "d", "interpolated", "constant");
+    for (double d : {0.25, 0.5, 1.0, 1.5, 2.0}) {
+      Scene s = make_scene(pv, tf, m, d, std::nullopt, std::nullopt, 256, true);
+      RenderOptions o = opts(m, 64, 64);
+      o.shading = sh;
+      o.threads = 0;
+      const double e_int = compare(test::render(s, cam, o), ref).rmse;
+      o.shading.segments = SegmentLighting::constant;
+      const double e_const = compare(test::render(s, cam, o), ref).rmse;
+      std::printf("%-13s %5.2f %12.5f %12.5f\n", "", d, e_int, e_const);
+      EXPECT_LE(e_int, e_const * 1.0001) << method_name(m) << " d " << d;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tauview
