@@ -1,7 +1,8 @@
 # The viewer: a GL-free model (always built, so the TSan pass without the UI still tests the
 # render thread) and, with TAUVIEW_BUILD_UI, the GL display and the ImGui application.
 
-# [SECTION] Viewer model: TF editor, arcball, render thread, scene building, loading (no GL)
+# [SECTION] Viewer model: TF editor, arcball, render thread, scene building, loading, and the
+# viewer's state and controller (no GL)
 add_library(tauview_viewer_model STATIC
   arcball.cpp
   render_settings.cpp
@@ -11,6 +12,7 @@ add_library(tauview_viewer_model STATIC
   tf_editor_model.cpp
   tf_file.cpp
   tf_presets.cpp
+  viewer_controller.cpp
   volume_loader.cpp
 )
 target_include_directories(tauview_viewer_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -39,7 +41,7 @@ target_link_libraries(tauview_gl_display PUBLIC tauview_renderer PRIVATE tauview
 # [SECTION] The ImGui application
 find_package(glfw3 3.3 REQUIRED)
 find_package(OpenGL REQUIRED)
-add_library(tauview_ui STATIC tf_editor_widget.cpp viewer_app.cpp)
+add_library(tauview_ui STATIC tf_editor_widget.cpp viewer_app.cpp viewer_menus.cpp viewer_panels.cpp)
 target_include_directories(tauview_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tauview_ui PUBLIC tauview_viewer_model tauview_gl_display
   PRIVATE tauview_imgui glfw OpenGL::GL ${CMAKE_DL_LIBS} tauview_warnings)

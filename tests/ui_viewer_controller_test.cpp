@@ -1,0 +1,213 @@
+// The viewer's controller without a window: loading, what it renders next and what is on screen,
+// TF edits and undo reaching the image, failed loads keeping the previous volume, sessions
+// round-tripping the view, the drag preview, and the scripted screenshot's steps.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <thread>
+
+#include "viewer_controller.h"
+
+using namespace tauview;
+using namespace tauview::ui;
+
+namespace {
+
+ViewerConfig small_config(const std::string& volume = "builtin:ramp") {
+  ViewerConfig cfg;
+  cfg.volume = volume;
+  cfg.options.threads = 2;
+  cfg.scene.step = 1;
+  return cfg;
+}
+
+// Runs UI frames (poll, update) until `done` holds, waiting for the loader and the renderer in
+// between, as the window's loop would. False after 60 s.
+bool pump(ViewerController& c, const std::function<bool()>& done) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    c.poll();
+    c.update();
+    if (done()) return true;
+    c.wait_render_idle(1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+// Loads the configured volume and renders it complete at 48 x 40.
+void open(ViewerController& c) {
+  c.set_view_size(48, 40);
+  c.start();
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); })) << c.last_load_error() << c.scene_error();
+}
+
+std::vector<float> pixels(const ViewerController& c) { return c.shown().frame->rgba; }
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("tauview_ctl_" + name)).string();
+}
+
+}  // namespace
+
+TEST(ViewerController, LoadsTheVolumeAndRendersItAtTheViewSize) {
+  ViewerController c(small_config());
+  EXPECT_FALSE(c.volume());
+  open(c);
+  ASSERT_TRUE(c.volume());
+  EXPECT_EQ(c.volume()->spec, "builtin:ramp");
+  EXPECT_NE(c.title().find("ramp"), std::string::npos) << c.title();
+  EXPECT_EQ(c.shown().frame->width, 48);
+  EXPECT_EQ(c.shown().frame->height, 40);
+  EXPECT_TRUE(c.take_display_change());   // the new frame is to be uploaded once
+  EXPECT_FALSE(c.take_display_change());
+  EXPECT_FALSE(c.needs_redraw());          // nothing pending: the shell may sleep
+  // The resolution setting scales the request.
+  c.resolution() = 0.5f;
+  c.camera_changed();
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+  EXPECT_EQ(c.shown().frame->width, 24);
+  EXPECT_EQ(c.shown().frame->height, 20);
+}
+
+TEST(ViewerController, NoVolumeOpensTheDefaultBuiltin) {
+  ViewerController c(small_config(""));
+  open(c);
+  EXPECT_EQ(c.volume()->spec, std::string("builtin:") + kDefaultBuiltin);
+}
+
+TEST(ViewerController, TfEditsReachTheImageAndUndoRestoresIt) {
+  ViewerController c(small_config());
+  open(c);
+  const std::vector<float> before = pixels(c);
+  const DataWindow w = c.tf().window();
+  ASSERT_GE(c.tf().add_point(Channel::opacity, w.lo + 0.3 * (w.hi - w.lo), 0.9), 0);
+  EXPECT_TRUE(c.needs_redraw());  // the edit is not rendered yet
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+  EXPECT_NE(pixels(c), before);
+  ASSERT_TRUE(c.tf().undo());
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+  EXPECT_EQ(pixels(c), before);  // same snapshot parameters, same renderer: bit-identical
+}
+
+TEST(ViewerController, ASettingChangeRebuildsTheScene) {
+  ViewerController c(small_config());
+  open(c);
+  EXPECT_EQ(c.scene().scene->tables->size, 256);
+  c.scene_params().table_size = 1024;
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+  EXPECT_EQ(c.built_params().table_size, 1024);
+  EXPECT_EQ(c.scene().scene->tables->size, 1024);
+  c.scene_params().method = Method::preint_full;  // its 2D table needs 256 entries
+  c.update();
+  EXPECT_FALSE(c.scene_error().empty());
+}
+
+TEST(ViewerController, AFailedLoadKeepsThePreviousVolume) {
+  ViewerController c(small_config());
+  open(c);
+  const std::vector<float> before = pixels(c);
+  ASSERT_TRUE(c.start_load("/nonexistent/missing_8x8x8_uint8.raw", {}));
+  ASSERT_TRUE(pump(c, [&] { return !c.loading() && !c.last_load_error().empty(); }));
+  EXPECT_NE(c.last_load_error().find("/nonexistent/missing_8x8x8_uint8.raw"), std::string::npos);
+  EXPECT_TRUE(c.dialogs().error_pending);
+  EXPECT_NE(c.dialogs().error_text.find("previous volume stays open"), std::string::npos);
+  EXPECT_EQ(c.volume()->spec, "builtin:ramp");
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+  EXPECT_EQ(pixels(c), before);
+}
+
+TEST(ViewerController, ANewVolumeGetsItsDefaultTfUndoably) {
+  ViewerController c(small_config());
+  open(c);
+  EXPECT_FALSE(c.tf().can_undo());
+  ASSERT_TRUE(c.start_load("builtin:marschner-lobb", {}));
+  ASSERT_TRUE(pump(c, [&] { return c.volume()->spec == "builtin:marschner-lobb" && c.frame_complete(); }));
+  EXPECT_TRUE(c.tf().can_undo());
+  EXPECT_NE(c.title().find("marschner-lobb"), std::string::npos);
+}
+
+TEST(ViewerController, SessionsRoundTripTheView) {
+  ViewerController c(small_config());
+  open(c);
+  c.rotate(0, 0, 0.3, 0.1);
+  c.end_drag();
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+  const std::vector<float> saved = pixels(c);
+  const std::string path = temp_path("session.json");
+  c.save_session_file(path);
+  ASSERT_FALSE(c.dialogs().error_pending) << c.dialogs().error_text;
+  EXPECT_NE(c.status_message().find("Saved session"), std::string::npos);
+  c.zoom(5);
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+  EXPECT_NE(pixels(c), saved);
+  c.load_session_file(path);
+  ASSERT_TRUE(pump(c, [&] { return !c.loading() && c.frame_complete(); }));
+  EXPECT_EQ(pixels(c), saved);
+  std::filesystem::remove(path);
+}
+
+TEST(ViewerController, ASessionWhoseVolumeFailsChangesNothing) {
+  ViewerController c(small_config());
+  open(c);
+  const std::string path = temp_path("gone.json");
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_TRUE(f);
+    std::fputs(R"({"volume": "/nonexistent/gone_8x8x8_uint8.raw", "camera": {"zoom": 3}})", f);
+    std::fclose(f);
+  }
+  const double zoom = c.arcball().zoom;
+  c.load_session_file(path);
+  ASSERT_TRUE(pump(c, [&] { return !c.loading(); }));
+  EXPECT_TRUE(c.dialogs().error_pending);
+  EXPECT_EQ(c.arcball().zoom, zoom);
+  // The next volume opens with its own defaults, not the failed session's.
+  c.dialogs().error_pending = false;
+  ASSERT_TRUE(c.start_load("builtin:ramp", {}));
+  ASSERT_TRUE(pump(c, [&] { return !c.loading() && c.frame_complete(); }));
+  EXPECT_EQ(c.arcball().zoom, zoom);
+  std::filesystem::remove(path);
+}
+
+TEST(ViewerController, ADragShowsAPreviewThenTheFullImage) {
+  ViewerController c(small_config());
+  open(c);
+  c.rotate(0, 0, 0.2, 0);
+  c.update();
+  EXPECT_TRUE(c.dragging());
+  EXPECT_TRUE(c.preview());  // half resolution while the pointer moves
+  ASSERT_TRUE(pump(c, [&] { return c.shown().frame->width == 24; }));
+  EXPECT_FALSE(c.frame_complete());
+  c.end_drag();
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+  EXPECT_EQ(c.shown().frame->width, 48);
+  EXPECT_FALSE(c.preview());
+}
+
+TEST(ViewerController, ScriptedScreenshotWaitsForFramesOfTheCompleteImage) {
+  ViewerConfig cfg = small_config();
+  cfg.screenshot = temp_path("unused.png");
+  cfg.frames = 3;
+  ViewerController c(cfg);
+  open(c);
+  // The shell calls screenshot_step once per displayed frame.
+  EXPECT_EQ(c.screenshot_step(), ViewerController::ScriptStep::wait);
+  EXPECT_EQ(c.screenshot_step(), ViewerController::ScriptStep::wait);
+  EXPECT_EQ(c.screenshot_step(), ViewerController::ScriptStep::take);
+  EXPECT_EQ(c.exit_code(), -1);
+}
+
+TEST(ViewerController, ScriptedScreenshotFailsOnABadScene) {
+  ViewerConfig cfg = small_config();
+  cfg.screenshot = temp_path("unused.png");
+  cfg.scene.method = Method::preint_full;
+  cfg.scene.table_size = 1024;
+  ViewerController c(cfg);
+  c.set_view_size(48, 40);
+  c.start();
+  ASSERT_TRUE(pump(c, [&] { return c.screenshot_step() == ViewerController::ScriptStep::failed; }));
+  EXPECT_EQ(c.exit_code(), 1);
+}

@@ -1,0 +1,354 @@
+// [SECTION] Volume and load state
+// [SECTION] Edits: presets, camera, pointer input
+// [SECTION] Snapshot and requests
+// [SECTION] Files: sessions, TFs, renders
+// [SECTION] Dialogs, messages, scripted screenshots
+#include "viewer_controller.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "io/image_io.h"
+#include "io/paraview_tf.h"
+#include "render_settings.h"
+#include "tf_file.h"
+#include "tf_presets.h"
+
+namespace tauview::ui {
+
+namespace {
+
+double seconds_since(ViewerController::Clock::time_point t) {
+  return std::chrono::duration<double>(ViewerController::Clock::now() - t).count();
+}
+
+}  // namespace
+
+ViewerController::ViewerController(const ViewerConfig& cfg, std::function<void()> wake)
+    : cfg_(cfg),
+      scene_params_(cfg.scene),
+      options_(cfg.options),
+      background_(cfg.background),
+      renderer_(std::make_unique<RenderThread>(std::move(wake))) {
+  if (cfg_.orientation) {
+    const auto& q = *cfg_.orientation;
+    arcball_.set_home(Quat{q[0], q[1], q[2], q[3]}, cfg_.orbit);
+  } else {
+    arcball_.set_orbit(cfg_.orbit);
+  }
+  dialogs_.volume_path.set(cfg_.volume);
+  dialogs_.tf_path.set("transfer_function.json");
+  dialogs_.session_path.set("session.json");
+  dialogs_.render_path.set("render.png");
+  dialogs_.window_path.set("window.png");
+}
+
+// The render thread reads only its requests' snapshots, but it calls `wake`, which may reach
+// the shell: stop it first.
+ViewerController::~ViewerController() { renderer_.reset(); }
+
+// [SECTION] Volume and load state
+
+void ViewerController::start() {
+  start_load(cfg_.volume.empty() ? std::string("builtin:") + kDefaultBuiltin : cfg_.volume, cfg_.raw);
+}
+
+bool ViewerController::start_load(const std::string& spec, const RawOptions& raw) {
+  if (loader_.loading()) {
+    show_error("Busy", "A volume is still loading: " + loader_.spec());
+    return false;
+  }
+  loader_.start(spec, raw);
+  return true;
+}
+
+void ViewerController::poll() {
+  auto r = loader_.take();
+  if (!r) return;
+  if (r->volume) {
+    last_load_error_.clear();
+    install(std::move(*r->volume));
+    return;
+  }
+  last_load_error_ = r->error;
+  pending_session_.reset();  // a session whose volume failed is not applied to the next volume
+  if (cfg_.screenshot) {
+    // Scripts want a failure they can see, not a window with an error in it.
+    std::fprintf(stderr, "tauview: %s\n", r->error.c_str());
+    exit_code_ = 1;
+    return;
+  }
+  show_error("Could not open the volume", r->error + (volume_ ? "\nThe previous volume stays open." : ""));
+  if (!volume_) start_load(std::string("builtin:") + kDefaultBuiltin, {});
+}
+
+void ViewerController::install(LoadedVolume v) {
+  // --range is for the volume named on the command line; later volumes get their own window.
+  DataWindow w = first_volume_ && cfg_.scene.window ? *cfg_.scene.window : v.window;
+  if (first_volume_) {
+    TransferFunction tf = cfg_.tf ? *cfg_.tf : v.default_tf;
+    if (cfg_.tf_path) {
+      try {
+        tf = load_any_tf(*cfg_.tf_path, &v.volume->volume());
+      } catch (const std::exception& e) {
+        show_error("Could not load the transfer function", e.what());
+      }
+    }
+    tf_.set_tf(tf, w, false);
+    tf_.set_threshold(cfg_.scene.threshold, false);
+    first_volume_ = false;
+  } else if (pending_session_) {
+    // The session's settings arrive with its volume.
+  } else {
+    // A new volume gets its own default TF (undoable, like any edit).
+    tf_.set_tf(v.default_tf, w);
+    tf_.set_threshold(std::nullopt, false);
+    arcball_.reset();
+  }
+  volume_ = std::move(v);
+  histogram_ = volume_->histogram, histogram_window_ = volume_->window;
+  if (pending_session_) {
+    apply_session(*pending_session_);
+    pending_session_.reset();
+  }
+  scene_dirty_ = true;
+}
+
+std::string ViewerController::title() const {
+  std::string name = volume_ ? volume_->volume->volume().name : "";
+  if (name.empty() && volume_) name = volume_->spec;
+  return "tauview \xE2\x80\x94 " + name;
+}
+
+const std::vector<uint64_t>& ViewerController::histogram() {
+  const DataWindow w = tf_.window();
+  if (volume_ && (w.lo != histogram_window_.lo || w.hi != histogram_window_.hi)) {
+    histogram_ = window_histogram(volume_->volume->volume(), w);
+    histogram_window_ = w;
+  }
+  return histogram_;
+}
+
+// [SECTION] Edits: presets, camera, pointer input
+
+void ViewerController::apply_preset(int index) {
+  if (!volume_) return;
+  preset_ = index;
+  apply_tf_preset(tf_, index, volume_->default_tf);
+}
+
+void ViewerController::reset_view() { arcball_.reset(), request_dirty_ = true; }
+
+void ViewerController::toggle_ortho() { arcball_.ortho = !arcball_.ortho, request_dirty_ = true; }
+
+void ViewerController::set_view_size(int w, int h) { view_px_w_ = w, view_px_h_ = h; }
+
+void ViewerController::rotate(double x0, double y0, double x1, double y1) {
+  arcball_.drag(x0, y0, x1, y1);
+  dragging_view_ = true, last_drag_move_ = Clock::now(), request_dirty_ = true;
+}
+
+void ViewerController::pan(double dx, double dy) {
+  arcball_.pan(dx, dy);
+  dragging_view_ = true, last_drag_move_ = Clock::now(), request_dirty_ = true;
+}
+
+void ViewerController::zoom(double wheel_steps) { arcball_.zoom_by(wheel_steps), request_dirty_ = true; }
+
+void ViewerController::end_drag() {
+  if (dragging_view_) dragging_view_ = false, request_dirty_ = true;  // refine at full size
+}
+
+// [SECTION] Snapshot and requests
+
+void ViewerController::rebuild_scene() {
+  if (!volume_) return;
+  scene_params_ = scene_params_for(scene_params_, tf_);
+  const bool params_changed = scene_params_.method != scene_built_params_.method ||
+                              scene_params_.step != scene_built_params_.step ||
+                              scene_params_.threshold != scene_built_params_.threshold ||
+                              scene_params_.table_size != scene_built_params_.table_size;
+  if (!scene_dirty_ && !params_changed && scene_tf_revision_ == tf_.revision()) return;
+  try {
+    scene_ = build_scene(volume_->volume, tf_.to_tf(), scene_params_);
+    scene_error_.clear();
+  } catch (const std::exception& e) {
+    scene_error_ = e.what();
+  }
+  scene_built_params_ = scene_params_;
+  scene_tf_revision_ = tf_.revision();
+  scene_dirty_ = false;
+  request_dirty_ = true;
+}
+
+void ViewerController::submit_if_needed() {
+  if (!renderer_ || !scene_.scene || view_px_w_ <= 0 || view_px_h_ <= 0) return;
+  // Half resolution while the pointer drags the view; full again once it rests or lets go.
+  const RenderSize size =
+      render_size(view_px_w_, view_px_h_, resolution_, half_res_drag_, dragging_view_, seconds_since(last_drag_move_));
+  if (!request_dirty_ && size.width == submitted_w_ && size.height == submitted_h_) return;
+  const Camera camera = arcball_.camera(volume_->volume->volume().bounding_radius());
+  renderer_->submit(make_render_request(scene_.scene, scene_built_params_.method, options_, size, camera, next_tag_++));
+  submitted_tag_ = next_tag_ - 1;
+  submitted_w_ = size.width, submitted_h_ = size.height;
+  submitted_reduced_ = size.reduced;
+  request_dirty_ = false;
+}
+
+void ViewerController::update() {
+  rebuild_scene();
+  submit_if_needed();
+  if (!renderer_) return;
+  PublishedFrame p = renderer_->latest();
+  if (p.serial != shown_serial_ || !shown_.frame) {
+    if (p.frame && (p.frame != shown_.frame || shown_serial_ == 0)) display_dirty_ = true;
+    shown_ = std::move(p);
+    shown_serial_ = shown_.serial;
+  }
+}
+
+bool ViewerController::take_display_change() { return std::exchange(display_dirty_, false) && shown_.frame; }
+
+bool ViewerController::frame_complete() const {
+  return volume_ && !loader_.loading() && shown_.frame && shown_.tag == submitted_tag_ && !submitted_reduced_ &&
+         !render_busy() && !request_dirty_;
+}
+
+bool ViewerController::needs_redraw() const {
+  return render_busy() || loader_.loading() || dragging_view_ || request_dirty_ || submitted_reduced_ ||
+         display_dirty_;
+}
+
+// [SECTION] Files: sessions, TFs, renders
+
+void ViewerController::apply_session(const Session& s) {
+  DataWindow w = s.window ? *s.window : volume_->window;
+  tf_.set_tf(s.tf ? *s.tf : volume_->default_tf, w);
+  tf_.set_threshold(s.threshold, false);
+  scene_params_.method = s.method;
+  scene_params_.step = s.step;
+  scene_params_.table_size = s.table_size;
+  options_.ert = s.ert;
+  options_.ess = s.ess;
+  OrbitParams framing;
+  framing.zoom = s.view.zoom, framing.fov_deg = s.view.fov_deg, framing.ortho = s.view.ortho;
+  framing.pan_x = s.view.pan_x, framing.pan_y = s.view.pan_y;
+  const auto& q = s.view.orientation;
+  arcball_.set_home(Quat{q[0], q[1], q[2], q[3]}, framing);
+  request_dirty_ = true;
+}
+
+void ViewerController::load_session_file(const std::string& path) {
+  try {
+    Session s = load_session(path);
+    if (!start_load(s.volume, s.raw)) return;
+    pending_session_ = s;
+    set_status("Loading session " + path);
+  } catch (const std::exception& e) {
+    show_error("Could not load the session", e.what());
+  }
+}
+
+Session ViewerController::current_session() const {
+  Session s;
+  if (!volume_) return s;
+  s.volume = volume_->spec;
+  // Sessions resolve relative paths against their own folder: store the volume's absolute path.
+  if (s.volume.rfind("builtin:", 0) != 0) s.volume = std::filesystem::absolute(s.volume).string();
+  s.raw = volume_->raw;
+  s.tf = tf_.to_tf();
+  const Arcball& a = arcball_;
+  s.view.orientation = {a.orientation.w, a.orientation.x, a.orientation.y, a.orientation.z};
+  s.view.zoom = a.zoom, s.view.fov_deg = a.fov_deg, s.view.ortho = a.ortho;
+  s.view.pan_x = a.pan_x, s.view.pan_y = a.pan_y;
+  s.method = scene_params_.method;
+  s.step = scene_params_.step;
+  s.threshold = tf_.threshold();
+  s.ert = options_.ert;
+  s.ess = options_.ess;
+  DataWindow dw = tf_.window();
+  if (dw.lo != volume_->window.lo || dw.hi != volume_->window.hi) s.window = dw;
+  s.table_size = scene_params_.table_size;
+  return s;
+}
+
+void ViewerController::save_session_file(const std::string& path) {
+  if (!volume_) return show_error("Nothing to save", "No volume is open.");
+  try {
+    save_session(current_session(), path);
+    set_status("Saved session " + path);
+  } catch (const std::exception& e) {
+    show_error("Could not save the session", e.what());
+  }
+}
+
+void ViewerController::load_tf_file(const std::string& path) {
+  const std::string error = load_tf_into(tf_, path, volume_ ? &volume_->volume->volume() : nullptr);
+  if (!error.empty()) return show_error("Could not load the transfer function", error);
+  set_status("Loaded " + path);
+}
+
+void ViewerController::save_tf_file(const std::string& path) {
+  try {
+    save_tf(tf_.to_tf(), path);
+    set_status("Saved " + path);
+  } catch (const std::exception& e) {
+    show_error("Could not save the transfer function", e.what());
+  }
+}
+
+void ViewerController::save_render_png(const std::string& path) {
+  if (!shown_.frame) return show_error("Nothing to save", "No frame has been rendered yet.");
+  try {
+    write_png(path, to_8bit(composite(*shown_.frame, background_)));
+    set_status("Saved render " + path);
+  } catch (const std::exception& e) {
+    show_error("Could not save the render", e.what());
+  }
+}
+
+// [SECTION] Dialogs, messages, scripted screenshots
+
+void ViewerController::show_error(const std::string& title, const std::string& text) {
+  dialogs_.error_title = title, dialogs_.error_text = text, dialogs_.error_pending = true;
+}
+
+void ViewerController::set_status(const std::string& text) { status_message_ = text, status_message_t_ = Clock::now(); }
+
+std::string ViewerController::status_message() const {
+  return seconds_since(status_message_t_) < 4 ? status_message_ : std::string();
+}
+
+ViewerController::ScriptStep ViewerController::screenshot_step() {
+  if (!cfg_.screenshot || exit_code_ >= 0) return ScriptStep::none;
+  if (volume_ && !loader_.loading() && !scene_error_.empty()) {
+    // A scene the renderer rejects (e.g. preint-full with a large table) never completes.
+    std::fprintf(stderr, "tauview: %s\n", scene_error_.c_str());
+    exit_code_ = 1;
+    return ScriptStep::failed;
+  }
+  complete_frames_ = frame_complete() ? complete_frames_ + 1 : 0;
+  if (complete_frames_ >= std::max(1, cfg_.frames)) return ScriptStep::take;
+  if (seconds_since(start_) > 300) {
+    std::fprintf(stderr, "tauview: --screenshot: no complete frame after 300 s\n");
+    exit_code_ = 1;
+    return ScriptStep::failed;
+  }
+  return ScriptStep::wait;
+}
+
+void ViewerController::finish_screenshot(double ui_scale) {
+  if (cfg_.render_screenshot) write_png(*cfg_.render_screenshot, to_8bit(composite(*shown_.frame, background_)));
+  exit_code_ = shown_.error.empty() ? 0 : 1;
+  if (!shown_.error.empty()) std::fprintf(stderr, "tauview: %s\n", shown_.error.c_str());
+  // What the saved image shows, from the scene that was rendered (scripts and tests read it).
+  const BakedTables& t = *scene_.scene->tables;
+  std::printf("screenshot %s: volume %s, render %dx%d, method %s, step %g, table %d, window %g..%g, isa %s, "
+              "ui scale %g\n",
+              cfg_.screenshot->c_str(), volume_->spec.c_str(), shown_.frame->width, shown_.frame->height,
+              method_name(scene_built_params_.method), double(t.step), t.size, t.window.lo, t.window.hi,
+              isa_name(shown_.stats.isa), ui_scale);
+  std::fflush(stdout);
+}
+
+}  // namespace tauview::ui

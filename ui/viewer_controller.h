@@ -1,0 +1,247 @@
+// The viewer's state and controller, without GL, ImGui or GLFW: what volume is open and how it
+// is shown (TF editor, camera, render settings), what to render next, which frame is on screen,
+// sessions, TF files, load state and the dialogs' state. The ImGui panels (viewer_panels.h)
+// draw it and call its methods; the window shell (viewer_app.cpp) owns the window and GL. Tests
+// drive it headless (tests/ui_viewer_controller_test.cpp).
+//
+// One UI thread calls every method; the loader and the render thread hand their results over
+// through poll() and update().
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "arcball.h"
+#include "camera.h"
+#include "io/session.h"
+#include "io/volume_io.h"
+#include "render.h"
+#include "render_size.h"
+#include "render_thread.h"
+#include "scene_builder.h"
+#include "tf_editor_model.h"
+#include "transfer_function.h"
+#include "volume_loader.h"
+
+namespace tauview::ui {
+
+struct ViewerConfig {
+  std::string volume;  // path or builtin:NAME (default: the built-in nested spheres)
+  RawOptions raw;
+  std::optional<TransferFunction> tf;  // absent: the volume's default TF
+  // A TF file (ours or a ParaView preset) read when the volume is loaded; wins over `tf`.
+  std::optional<std::string> tf_path;
+  // A session's camera orientation (camera to world, w x y z); absent: from `orbit`.
+  std::optional<std::array<double, 4>> orientation;
+  SceneParams scene;
+  RenderOptions options;
+  OrbitParams orbit;
+  std::array<float, 3> background{0.08f, 0.085f, 0.1f};
+  std::optional<std::array<int, 2>> window_size;  // default: saved size, else 1280x800
+  // Scripted use: render `frames` display frames after the image is complete, save the window
+  // as PNG, exit 0.
+  std::optional<std::string> screenshot;
+  int frames = 3;
+  // Also save the rendered image (not the window) when the screenshot is taken.
+  std::optional<std::string> render_screenshot;
+  std::optional<std::string> ini_path;  // default: $XDG_CONFIG_HOME/tauview/imgui.ini
+  bool no_ini = false;
+};
+
+// A text field backed by a fixed buffer (ImGui 1.86 has no std::string InputText).
+struct PathField {
+  char text[1024] = {};
+  void set(const std::string& s) { std::snprintf(text, sizeof text, "%s", s.c_str()); }
+  std::string get() const { return text; }
+};
+
+// Which dialogs the next UI frame opens (requests, cleared by the panel that opens them) and
+// the fields they edit.
+struct DialogState {
+  bool open_volume = false, session_load = false, session_save = false, tf_load = false, tf_save = false,
+       render_save = false, window_save = false;
+  bool shortcuts = false, about = false;  // non-modal windows: open while true
+  PathField volume_path, session_path, tf_path, render_path, window_path;
+  int raw_dims[3] = {0, 0, 0};
+  int raw_type = 0;  // index into uint8, uint16, int16, float32
+  // The error modal: shown once per show_error().
+  std::string error_title, error_text;
+  bool error_pending = false;
+};
+
+class ViewerController {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  // wake runs on the render thread after each published frame (the shell wakes its event loop).
+  explicit ViewerController(const ViewerConfig& cfg, std::function<void()> wake = {});
+  ~ViewerController();
+  ViewerController(const ViewerController&) = delete;
+  ViewerController& operator=(const ViewerController&) = delete;
+
+  const ViewerConfig& config() const { return cfg_; }
+
+  // [SECTION] Volume, load state
+  // Starts loading the command line's volume (the default built-in when none).
+  void start();
+  // Starts a background load; false (and an error dialog) while another load runs.
+  bool start_load(const std::string& spec, const RawOptions& raw);
+  // Takes a finished load: installs its volume, or reports its error (the previous volume stays).
+  void poll();
+  bool loading() const { return loader_.loading(); }
+  double load_progress() const { return loader_.progress(); }
+  const std::string& loading_spec() const { return loader_.spec(); }
+  const std::optional<LoadedVolume>& volume() const { return volume_; }
+  const std::string& last_load_error() const { return last_load_error_; }
+  // "tauview — NAME" once a volume is open.
+  std::string title() const;
+
+  // [SECTION] What is shown: the TF, camera and render settings the panels edit
+  TfEditorModel& tf() { return tf_; }
+  const TfEditorModel& tf() const { return tf_; }
+  // The TF plot's histogram over the editor's data window (recomputed when the window moves).
+  const std::vector<uint64_t>& histogram();
+  Arcball& arcball() { return arcball_; }
+  SceneParams& scene_params() { return scene_params_; }
+  RenderOptions& options() { return options_; }
+  const RenderOptions& options() const { return options_; }
+  float& resolution() { return resolution_; }
+  bool& half_res_drag() { return half_res_drag_; }
+  std::array<float, 3>& background() { return background_; }
+  int& preset() { return preset_; }
+  void apply_preset(int index);
+  // Camera edits (menu, keys, panel): each asks for a new frame.
+  void reset_view();
+  void toggle_ortho();
+  void camera_changed() { request_dirty_ = true; }
+  // The view's size in framebuffer pixels (the render target follows it).
+  void set_view_size(int w, int h);
+  int view_width() const { return view_px_w_; }
+  int view_height() const { return view_px_h_; }
+  // Pointer input on the view, in the arcball's normalised coordinates (see arcball.h).
+  void rotate(double x0, double y0, double x1, double y1);
+  void pan(double dx, double dy);
+  void zoom(double wheel_steps);
+  // The pointer let go of the view (the next frame is full size).
+  void end_drag();
+  bool dragging() const { return dragging_view_; }
+  // The background changed: the display recomposites the frame on screen.
+  void background_changed() { display_dirty_ = true; }
+
+  // [SECTION] What to render next, and what is on screen
+  // Once per UI frame, after the panels: rebuilds the snapshot if the TF or a scene setting
+  // changed, submits a request if anything the image depends on changed, takes the newest frame.
+  void update();
+  // True once per change of what the display must show (a new frame, or a new background).
+  bool take_display_change();
+  const PublishedFrame& shown() const { return shown_; }
+  const BuiltScene& scene() const { return scene_; }
+  const SceneParams& built_params() const { return scene_built_params_; }
+  const std::string& scene_error() const { return scene_error_; }
+  bool render_busy() const { return renderer_ && renderer_->busy(); }
+  // The frame on screen is the one for the newest request, full size, nothing pending.
+  bool frame_complete() const;
+  // A half-resolution preview is what was last asked for (the corner says so).
+  bool preview() const { return submitted_reduced_; }
+  // Anything that needs the UI to keep drawing (rendering, loading, a drag, unsent edits).
+  bool needs_redraw() const;
+  // Blocks until the render thread is idle (tests); false on timeout.
+  bool wait_render_idle(double timeout_s) const { return !renderer_ || renderer_->wait_idle(timeout_s); }
+  // Stops the render thread (and its wake calls) before the shell closes the window; nothing
+  // renders after it.
+  void shutdown() { renderer_.reset(); }
+
+  // [SECTION] Files: sessions, TFs, renders
+  void load_session_file(const std::string& path);
+  void save_session_file(const std::string& path);
+  void load_tf_file(const std::string& path);
+  void save_tf_file(const std::string& path);
+  void save_render_png(const std::string& path);
+  // The session the current state would save (volume path absolute).
+  Session current_session() const;
+
+  // [SECTION] Dialogs and messages
+  DialogState& dialogs() { return dialogs_; }
+  void show_error(const std::string& title, const std::string& text);
+  void set_status(const std::string& text);
+  // The status line's message, while it is fresh (4 s); else "".
+  std::string status_message() const;
+  // The shell saves the window at the end of the frame (F12, File > Save window).
+  void request_window_shot(const std::string& path) { window_shot_path_ = path; }
+  std::string take_window_shot() { return std::exchange(window_shot_path_, std::string()); }
+  void request_quit() { quit_ = true; }
+  bool quit_requested() const { return quit_; }
+
+  // [SECTION] Scripted --screenshot
+  enum class ScriptStep { none, wait, take, failed };
+  // Once per displayed frame with --screenshot: take counts complete frames; failed sets exit_code.
+  ScriptStep screenshot_step();
+  // After the shell saved the window: saves --save-render, prints what the image shows,
+  // sets the exit code.
+  void finish_screenshot(double ui_scale);
+  // -1 while running; else the exit code.
+  int exit_code() const { return exit_code_; }
+
+ private:
+  void install(LoadedVolume v);
+  void apply_session(const Session& s);
+  void rebuild_scene();
+  void submit_if_needed();
+
+  ViewerConfig cfg_;
+  VolumeLoader loader_;
+  std::optional<LoadedVolume> volume_;
+  std::optional<Session> pending_session_;  // applied when its volume has loaded
+  bool first_volume_ = true;
+  std::string last_load_error_;
+
+  TfEditorModel tf_;
+  Arcball arcball_;
+  SceneParams scene_params_;
+  RenderOptions options_;
+  std::array<float, 3> background_;
+  float resolution_ = 1.0f;  // render resolution relative to the view's pixels
+  bool half_res_drag_ = true;
+  int preset_ = 0;
+  std::vector<uint64_t> histogram_;
+  DataWindow histogram_window_;
+
+  // The snapshot and its provenance.
+  BuiltScene scene_;
+  uint64_t scene_tf_revision_ = ~0ull;
+  SceneParams scene_built_params_;
+  bool scene_dirty_ = true, request_dirty_ = true;
+  std::string scene_error_;
+
+  // Requests and the frame on screen.
+  uint64_t next_tag_ = 1, submitted_tag_ = 0;
+  int submitted_w_ = 0, submitted_h_ = 0;
+  bool submitted_reduced_ = false;
+  uint64_t shown_serial_ = 0;
+  PublishedFrame shown_;
+  bool display_dirty_ = false;
+  int view_px_w_ = 0, view_px_h_ = 0;
+  bool dragging_view_ = false;
+  Clock::time_point last_drag_move_ = Clock::now();
+
+  DialogState dialogs_;
+  std::string status_message_;
+  Clock::time_point status_message_t_ = Clock::now();
+  std::string window_shot_path_;
+  bool quit_ = false;
+
+  int complete_frames_ = 0;
+  Clock::time_point start_ = Clock::now();
+  int exit_code_ = -1;
+
+  std::unique_ptr<RenderThread> renderer_;  // last: stops first, before the state it reads
+};
+
+}  // namespace tauview::ui

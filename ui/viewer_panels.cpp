@@ -1,0 +1,289 @@
+// The viewer's side panel (Volume, Transfer function, Rendering, Camera), the view area and the
+// status line: widgets over ViewerController.
+// [SECTION] Side panel sections
+// [SECTION] View area (image, mouse)
+// [SECTION] Status line
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "render_settings.h"
+#include "status_line.h"
+#include "tf_presets.h"
+#include "thread_pool.h"
+#include "viewer_panels.h"
+
+namespace tauview::ui {
+
+namespace {
+
+const char* method_label(Method m) {
+  switch (m) {
+    case Method::standard: return "standard (post-class.)";
+    case Method::preint: return "preint (paper)";
+    case Method::preint_simple: return "preint-simple";
+    case Method::preint_exact: return "preint-exact";
+    case Method::preint_full: return "preint-full (2D table)";
+    case Method::reference: return "reference (slow)";
+  }
+  return "?";
+}
+
+// [SECTION] Side panel sections
+
+void draw_volume_section(ViewerController& c) {
+  if (!ImGui::CollapsingHeader("Volume", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (c.loading()) {
+    ImGui::TextDisabled("Loading %s", c.loading_spec().c_str());
+    ImGui::ProgressBar(float(c.load_progress()), ImVec2(-1, 0));
+  }
+  if (!c.last_load_error().empty()) {
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", c.last_load_error().c_str());
+    ImGui::PopTextWrapPos();
+  }
+  if (!c.volume()) return;
+  const Volume& v = c.volume()->volume->volume();
+  ImGui::Text("%s", v.name.empty() ? c.volume()->spec.c_str() : v.name.c_str());
+  ImGui::TextDisabled("%d x %d x %d  %s  spacing %.3g %.3g %.3g", v.dims[0], v.dims[1], v.dims[2],
+                      sample_type_name(v.source_type), v.spacing.x, v.spacing.y, v.spacing.z);
+  ImGui::TextDisabled("TF range %.4g .. %.4g   %s", c.volume()->window.lo, c.volume()->window.hi,
+                      human_count(double(v.voxel_count())).c_str());
+  if (ImGui::Button("Open...")) c.dialogs().open_volume = true;
+  ImGui::SameLine();
+  ImGui::TextDisabled("or drop a file on the window");
+}
+
+void draw_tf_section(ViewerController& c, PanelState& p) {
+  if (!ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (!c.volume()) return;
+  // Active curve selector, coloured like the curves.
+  static const ImVec4 colors[] = {{0.92f, 0.92f, 0.92f, 1}, {0.94f, 0.31f, 0.31f, 1}, {0.35f, 0.82f, 0.35f, 1},
+                                  {0.35f, 0.55f, 1, 1}};
+  static const char* labels[] = {"Opacity", "Red", "Green", "Blue"};
+  for (int k = 0; k < kChannelCount; ++k) {
+    if (k) ImGui::SameLine();
+    ImGui::PushStyleColor(ImGuiCol_Text, colors[k]);
+    if (ImGui::RadioButton(labels[k], p.tf_view.active == Channel(k))) p.tf_view.active = Channel(k);
+    ImGui::PopStyleColor();
+  }
+  const float w = ImGui::GetContentRegionAvail().x;
+  tf_curve_editor("##tfplot", c.tf(), c.histogram(), p.tf_view, ImVec2(w, std::round(w * 0.55f)));
+  tf_color_bar("##tfbar", c.tf(), ImVec2(w, 14 * p.ui_scale));
+  tf_point_fields(c.tf());
+
+  // Data window: the data values the table spans (the TF stays in data values). Applied when
+  // the field is left or Enter is pressed, so typing does not rebuild on every key.
+  if (!p.window_editing) p.window_field[0] = c.tf().window().lo, p.window_field[1] = c.tf().window().hi;
+  ImGui::SetNextItemWidth(-ImGui::GetFontSize() * 8.5f);
+  ImGui::InputScalarN("Data window", ImGuiDataType_Double, p.window_field, 2, nullptr, nullptr, "%.6g");
+  p.window_editing = ImGui::IsItemActive();
+  if (ImGui::IsItemDeactivatedAfterEdit() && !c.tf().set_window({p.window_field[0], p.window_field[1]}))
+    p.window_field[0] = c.tf().window().lo, p.window_field[1] = c.tf().window().hi;
+  ImGui::SameLine();
+  ImGui::BeginDisabled(c.tf().window().lo == c.volume()->window.lo && c.tf().window().hi == c.volume()->window.hi);
+  if (ImGui::SmallButton("Full")) c.tf().set_window(c.volume()->window);
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Back to the volume's range, %.6g .. %.6g", c.volume()->window.lo, c.volume()->window.hi);
+
+  // Threshold (drawn on the plot): segments whose s_max is below it are skipped.
+  bool on = c.tf().threshold().has_value();
+  if (ImGui::Checkbox("Threshold", &on)) set_threshold_enabled(c.tf(), on);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!on);
+  double t = c.tf().threshold().value_or(c.tf().window().lo);
+  const double lo = c.tf().window().lo, hi = c.tf().window().hi;
+  ImGui::SetNextItemWidth(-1);
+  bool moved = ImGui::SliderScalar("##threshold", ImGuiDataType_Double, &t, &lo, &hi, "%.4g");
+  if (ImGui::IsItemActivated()) c.tf().checkpoint();
+  if (moved && on) c.tf().set_threshold(t, false);
+  ImGui::EndDisabled();
+
+  int count = 0;
+  const char* const* names = tf_preset_names(count);
+  ImGui::SetNextItemWidth(-ImGui::GetFontSize() * 8.5f);
+  if (int preset = c.preset(); ImGui::Combo("Preset", &preset, names, count)) c.apply_preset(preset);
+  ImGui::BeginDisabled(!c.tf().can_undo());
+  if (ImGui::Button("Undo")) c.tf().undo();
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!c.tf().can_redo());
+  if (ImGui::Button("Redo")) c.tf().redo();
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Load")) c.dialogs().tf_load = true;
+  ImGui::SameLine();
+  if (ImGui::Button("Save")) c.dialogs().tf_save = true;
+  ImGui::Checkbox("Log histogram", &p.tf_view.log_histogram);
+  ImGui::SameLine();
+  ImGui::TextDisabled("tables %.0f us, ESS %.0f us", c.scene().bake_us, c.scene().ess_us);
+}
+
+void draw_render_section(ViewerController& c) {
+  if (!ImGui::CollapsingHeader("Rendering", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::PushItemWidth(-ImGui::GetFontSize() * 8.5f);
+  if (ImGui::BeginCombo("Method", method_label(c.scene_params().method))) {
+    for (Method m : kAllMethods)
+      if (ImGui::Selectable(method_label(m), m == c.scene_params().method)) c.scene_params().method = m;
+    ImGui::EndCombo();
+  }
+  float step = float(c.scene_params().step);
+  if (ImGui::SliderFloat("Sample distance", &step, 0.05f, 4.0f, "%.3f", ImGuiSliderFlags_Logarithmic))
+    set_sample_distance(c.scene_params(), step);
+  // Larger summed tables resolve 16-bit data more finely (preint-full's 2D table stays 256).
+  const int sizes[] = {256, 1024, 4096};
+  if (ImGui::BeginCombo("Table size", std::to_string(c.scene_params().table_size).c_str())) {
+    for (int n : sizes)
+      if (ImGui::Selectable(std::to_string(n).c_str(), n == c.scene_params().table_size)) c.scene_params().table_size = n;
+    ImGui::EndCombo();
+  }
+  bool ert = early_termination(c.options());
+  if (ImGui::Checkbox("Early ray termination", &ert)) set_early_termination(c.options(), ert), c.camera_changed();
+  if (ImGui::Checkbox("Empty-space skipping", &c.options().ess)) c.camera_changed();
+  const int hw = ThreadPool::hardware_threads();
+  int threads = threads_shown(c.options(), hw);
+  if (ImGui::SliderInt("Threads", &threads, 1, std::max(hw, 1))) c.options().threads = threads, c.camera_changed();
+  if (ImGui::BeginCombo("ISA", isa_name(c.options().isa))) {
+    for (Isa i : {Isa::automatic, Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
+      const bool ok = i == Isa::automatic || isa_available(i);
+      std::string label = isa_name(i);
+      if (i == Isa::automatic) label += std::string(" (") + isa_name(best_isa()) + ")";
+      if (!ok) label += " (not available)";
+      if (ImGui::Selectable(label.c_str(), i == c.options().isa, ok ? 0 : ImGuiSelectableFlags_Disabled))
+        c.options().isa = i, c.camera_changed();
+    }
+    ImGui::EndCombo();
+  }
+  int pct = resolution_percent(c.resolution());
+  if (ImGui::SliderInt("Resolution", &pct, 25, 100, "%d%%"))
+    c.resolution() = resolution_from_percent(pct), c.camera_changed();
+  ImGui::Checkbox("Half resolution while dragging", &c.half_res_drag());
+  if (ImGui::ColorEdit3("Background", c.background().data(), ImGuiColorEditFlags_NoInputs)) c.background_changed();
+  ImGui::PopItemWidth();
+}
+
+void draw_camera_section(ViewerController& c) {
+  if (!ImGui::CollapsingHeader("Camera")) return;
+  int proj = c.arcball().ortho ? 1 : 0;
+  bool proj_changed = ImGui::RadioButton("Perspective", &proj, 0);
+  ImGui::SameLine();
+  proj_changed |= ImGui::RadioButton("Orthographic", &proj, 1);
+  if (proj_changed) c.arcball().ortho = proj == 1, c.camera_changed();
+  ImGui::PushItemWidth(-ImGui::GetFontSize() * 8.5f);
+  float fov = float(c.arcball().fov_deg), zoom = float(c.arcball().zoom);
+  ImGui::BeginDisabled(c.arcball().ortho);
+  if (ImGui::SliderFloat("Field of view", &fov, 5, 90, "%.0f deg")) c.arcball().fov_deg = fov, c.camera_changed();
+  ImGui::EndDisabled();
+  if (ImGui::SliderFloat("Zoom", &zoom, 0.05f, 50, "%.2f", ImGuiSliderFlags_Logarithmic))
+    c.arcball().zoom = zoom, c.camera_changed();
+  ImGui::PopItemWidth();
+  if (ImGui::Button("Reset view")) c.reset_view();
+}
+
+}  // namespace
+
+void draw_side_panel(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size) {
+  ImGui::SetNextWindowPos(pos);
+  ImGui::SetNextWindowSize(size);
+  ImGui::Begin("##panel", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_AlwaysVerticalScrollbar);
+  // Rows never need horizontal scrolling; keep a stray scroll (focus, wide text) from hiding the left edge.
+  if (ImGui::GetScrollX() != 0) ImGui::SetScrollX(0);
+  draw_volume_section(c);
+  draw_tf_section(c, p);
+  draw_render_section(c);
+  draw_camera_section(c);
+  ImGui::End();
+}
+
+// [SECTION] View area (image, mouse)
+
+void draw_view(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size, ImTextureID texture) {
+  ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos(pos);
+  ImGui::SetNextWindowSize(size);
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+  ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(c.background()[0], c.background()[1], c.background()[2], 1));
+  ImGui::Begin("##view", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse);
+  ImGui::PopStyleColor();
+  ImGui::PopStyleVar();
+  c.set_view_size(int(size.x * io.DisplayFramebufferScale.x), int(size.y * io.DisplayFramebufferScale.y));
+  ImVec2 p0 = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("##canvas", size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  if (texture && c.shown().frame) dl->AddImage(texture, p0, ImVec2(p0.x + size.x, p0.y + size.y));
+
+  // Mouse: arcball on the left button, pan on right/middle, wheel zoom. Normalised by the
+  // shorter side (arcball) or the height (pan, in view heights).
+  const bool active = ImGui::IsItemActive();
+  const float shorter = std::max(1.0f, std::min(size.x, size.y));
+  if (active && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {
+    auto nx = [&](float x) { return (2.0 * (x - p0.x) - size.x) / shorter; };
+    auto ny = [&](float y) { return (size.y - 2.0 * (y - p0.y)) / shorter; };
+    ImVec2 cur = io.MousePos, prev(cur.x - io.MouseDelta.x, cur.y - io.MouseDelta.y);
+    if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) c.rotate(nx(prev.x), ny(prev.y), nx(cur.x), ny(cur.y));
+    else c.pan(2.0 * io.MouseDelta.x / size.y, -2.0 * io.MouseDelta.y / size.y);
+  }
+  if (!active) c.end_drag();
+  if (ImGui::IsItemHovered() && io.MouseWheel != 0) c.zoom(io.MouseWheel);
+  if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) c.reset_view();
+
+  // Overlays: what is happening, in the corner, unobtrusive.
+  const float pad = 8 * p.ui_scale;
+  if (c.loading()) {
+    ImVec2 mid(p0.x + size.x * 0.5f, p0.y + size.y * 0.5f);
+    ImGui::SetCursorScreenPos(ImVec2(mid.x - 150 * p.ui_scale, mid.y));
+    ImGui::PushItemWidth(300 * p.ui_scale);
+    ImGui::ProgressBar(float(c.load_progress()), ImVec2(300 * p.ui_scale, 0), ("Loading " + c.loading_spec()).c_str());
+    ImGui::PopItemWidth();
+  }
+  if (c.render_busy() || c.preview()) {
+    const char* text = c.preview() ? "preview" : "rendering";
+    dl->AddText(ImVec2(p0.x + pad, p0.y + pad), IM_COL32(255, 255, 255, 150), text);
+  }
+  if (!c.shown().error.empty())
+    dl->AddText(ImVec2(p0.x + pad, p0.y + size.y - pad - ImGui::GetFontSize()), IM_COL32(255, 110, 100, 255),
+                ("render error: " + c.shown().error).c_str());
+  if (!c.scene_error().empty())
+    dl->AddText(ImVec2(p0.x + pad, p0.y + size.y - 2 * (pad + ImGui::GetFontSize())), IM_COL32(255, 110, 100, 255),
+                c.scene_error().c_str());
+  ImGui::End();
+}
+
+// [SECTION] Status line
+
+void draw_status(ViewerController& c, const PanelState& p, ImVec2 pos, ImVec2 size) {
+  ImGui::SetNextWindowPos(pos);
+  ImGui::SetNextWindowSize(size);
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8 * p.ui_scale, 3 * p.ui_scale));
+  ImGui::PushStyleColor(ImGuiCol_WindowBg, ImGui::GetStyle().Colors[ImGuiCol_MenuBarBg]);
+  ImGui::Begin("##status", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  ImGui::PopStyleColor();
+  ImGui::PopStyleVar();
+  if (c.shown().frame) {
+    const RenderStats& st = c.shown().stats;
+    StatusFigures f;
+    f.ms = st.ms, f.ui_fps = p.ui_fps, f.samples = st.samples;
+    f.width = c.shown().frame->width, f.height = c.shown().frame->height;
+    f.method = c.built_params().method, f.isa = st.isa;
+    f.table_size = c.built_params().table_size, f.bake_us = c.scene().bake_us, f.ess_us = c.scene().ess_us;
+    ImGui::TextUnformatted(format_status_line(f).c_str());
+  } else {
+    ImGui::TextDisabled("no frame yet");
+  }
+  if (const std::string msg = c.status_message(); !msg.empty()) {
+    ImGui::SameLine();
+    ImGui::TextColored(ImVec4(0.6f, 0.9f, 0.6f, 1), "  %s", msg.c_str());
+  }
+  ImGui::End();
+}
+
+}  // namespace tauview::ui
