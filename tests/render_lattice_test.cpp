@@ -88,6 +88,23 @@ TEST(LatticeReference, GroundTruthKernelFollowsTheLattice) {
   EXPECT_EQ(mismatches(full, lat, 2, 1, 0), 0);
 }
 
+TEST(LatticeShading, ShadedPixelsFollowTheLattice) {
+  auto vol = std::make_shared<const PreparedVolume>(make_builtin("nested-spheres"));
+  const Scene scene = make_scene(vol, parse_tf(kTf, "tf"), Method::preint, 0.7, 32.0, std::nullopt, 256, true);
+  const Camera cam = orbit_camera({}, vol->volume().bounding_radius());
+  for (Method m : {Method::preint, Method::reference}) {
+    RenderOptions opts;
+    opts.method = m, opts.width = 23, opts.height = 17, opts.reference_step = 0.25;
+    opts.shading.on = true;
+    Frame full, lat;
+    Renderer r(2);
+    r.render(scene, cam, opts, full);
+    opts.lattice_stride = 3, opts.lattice_x = 2, opts.lattice_y = 1;
+    r.render(scene, cam, opts, lat);
+    EXPECT_EQ(mismatches(full, lat, 3, 2, 1), 0) << method_name(m);
+  }
+}
+
 TEST(LatticeOptions, BadOffsetsAreRejected) {
   auto vol = std::make_shared<const PreparedVolume>(make_builtin("nested-spheres"));
   const Scene scene = make_scene(vol, parse_tf(kTf, "tf"), Method::preint, 0.7, 32.0);
