@@ -80,6 +80,7 @@ void RenderLoop::set_view(ViewState v) {
     has_view_ = true;
     ++view_version_;
     refine_gen_.fetch_add(1);  // under the lock: the loop reads it with the version it matches
+    if (last_bump_ms_ < 0) last_bump_ms_ = now_ms();
   }
   wake_.notify_all();
 }
@@ -93,6 +94,7 @@ void RenderLoop::interact(InputPhase phase, ViewState v, double t_ms) {
     last_input_ms_ = t_ms;
     interacting_ = phase != InputPhase::end;
     refine_gen_.fetch_add(1);
+    if (last_bump_ms_ < 0) last_bump_ms_ = now_ms();
   }
   wake_.notify_all();
 }
@@ -133,7 +135,9 @@ void RenderLoop::publish(DisplayFrame f, bool final_for_view, uint64_t version) 
     std::lock_guard<std::mutex> lock(mutex_);
     f.publish_t_ms = now_ms();
     f.cancelled = cancelled_since_publish_;
+    f.cancel_ms = cancel_ms_;
     cancelled_since_publish_ = 0;
+    cancel_ms_ = -1;
     f.serial = published_.serial + 1;
     if (!f.frame) f.frame = published_.frame;  // an error keeps the last image
     published_ = std::move(f);
@@ -147,6 +151,7 @@ void RenderLoop::count_cancel() {
   cancelled_.fetch_add(1);
   std::lock_guard<std::mutex> lock(mutex_);
   ++cancelled_since_publish_;
+  cancel_ms_ = last_bump_ms_ >= 0 ? now_ms() - last_bump_ms_ : -1;
 }
 
 // [SECTION] The loop's thread
@@ -236,6 +241,7 @@ void RenderLoop::run() {
       v = view_;
       version = view_version_;
       gen = refine_gen_.load();
+      last_bump_ms_ = -1;  // the next input's time: what a cancel of this render waits from
       interacting = interacting_;
       input_t = last_input_ms_;
     }

@@ -75,6 +75,7 @@ struct DisplayFrame {
   double input_t_ms = -1;      // clock time of the newest input it reflects (-1: none)
   double publish_t_ms = 0;     // clock time it was published
   uint64_t cancelled = 0;      // renders cancelled since the previous published frame
+  double cancel_ms = -1;       // ... the last one's latency: input to the render stopping
   uint64_t serial = 0;         // counts published frames
   uint64_t tag = 0;            // ViewState::tag of the view it shows
   RenderStats stats;           // of the last render that went into it
@@ -130,6 +131,8 @@ class RenderLoop {
   uint64_t final_version_ = 0;      // the view version whose final image is published
   bool has_view_ = false, interacting_ = false, stop_ = false;
   double last_input_ms_ = -1;       // time of the newest input
+  double last_bump_ms_ = -1;        // the first input since the loop took its view (cancel latency)
+  double cancel_ms_ = -1;           // the latest cancel's latency, for the next frame
   GovernorSettings governor_settings_;
   bool governor_dirty_ = false;
   DisplayFrame published_;
