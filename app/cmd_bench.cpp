@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "bench.h"
+#include "bench_interactive.h"
 #include "cli.h"
 #include "commands.h"
 #include "error.h"
@@ -14,7 +15,7 @@ namespace {
 
 std::vector<cli::OptionSpec> bench_spec() {
   return cli::concat(
-      {{{"scene", true, "table1 (default) | large | all"},
+      {{{"scene", true, "table1 (default) | large | all | interactive (the viewer's render loop, docs/viewer.md)"},
         {"volume", true, "volume of the table1 scene (default ../shared/data/neghip_64x64x64_uint8.raw)"},
         {"tf", true, "transfer function of the table1 scene (default ../shared/tf/table1.json)"},
         {"size", true, "image size W or WxH (default 256; large scene 512)"},
@@ -34,6 +35,42 @@ std::vector<cli::OptionSpec> bench_spec() {
        {{"threads", true, "render threads (default: all cores)"},
         {"isa", true, "scalar | sse4 | avx2 | avx512 | auto (default auto = best available)"},
         {"layout", true, "voxel layout: plain | redundant | both (default both)"}}});
+}
+
+// --scene interactive (app/bench_interactive.h): its own runner; --volume [--tf, --threshold]
+// replaces the four volumes, --size the view.
+int run_interactive(const cli::Args& a) {
+  bench::InteractiveConfig c;
+  if (auto v = a.get("volume")) {
+    bench::InteractiveVolume iv;
+    iv.name = std::filesystem::path(*v).filename().string();
+    iv.path = *v;
+    iv.raw = cli::read_raw_options(a);
+    iv.tf = a.get("tf");
+    if (auto t = a.get("threshold"); t && cli::to_double(*t, "threshold") != 0) iv.threshold = cli::to_double(*t, "threshold");
+    c.volumes.push_back(iv);
+  }
+  if (auto v = a.get("size")) c.size = cli::to_size(*v, "size");
+  if (auto v = a.get("threads")) {
+    c.threads = cli::to_int(*v, "threads");
+    if (c.threads < 1 || c.threads > 1024) throw Error("--threads must be between 1 and 1024");
+  }
+  if (auto v = a.get("isa")) c.isa = parse_isa(*v);
+  if (auto v = a.get("layout"); v && *v != "both") c.layout = parse_layout(*v);
+  if (a.has("quiet")) c.log = nullptr;
+  bench::BenchResult info;
+  info.cpu = bench::cpu_model();
+  info.threads = c.threads > 0 ? c.threads : Renderer().max_threads();
+  info.isa = c.isa == Isa::automatic ? best_isa() : c.isa;
+  const std::vector<bench::InteractiveResult> r = bench::run_interactive_bench(c);
+  if (a.has("json")) {
+    Json j = bench::to_json(info);
+    j.set("interactive", bench::interactive_json(r));
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("%s", bench::format_interactive_text(r).c_str());
+  }
+  return 0;
 }
 
 }  // namespace
@@ -58,7 +95,9 @@ int cmd_bench(const std::vector<std::string>& argv) {
   }
   if (!a.positional.empty()) throw Error("bench takes no positional arguments (use --volume), got '" + a.positional[0] + "'");
   if (auto v = a.get("scene")) {
-    if (*v != "table1" && *v != "large" && *v != "all") throw Error("--scene: expected table1, large or all, got '" + *v + "'");
+    if (*v == "interactive") return run_interactive(a);
+    if (*v != "table1" && *v != "large" && *v != "all")
+      throw Error("--scene: expected table1, large, all or interactive, got '" + *v + "'");
     c.scenes = *v;
   }
   if (auto v = a.get("volume")) c.volume = v;

@@ -1,0 +1,62 @@
+// `tauview bench --scene interactive`: the viewer's own render loop (ui/render_loop.h:
+// governor, refinement, render thread) driven without a window over scripted interactions, as
+// the viewer drives it: a 2 s orbit of 180 degrees with input at 120 Hz then release, a 2 s TF
+// control-point drag (each event rebuilds the scene's tables, as the editor does), and a drag
+// that interrupts a refinement. Measured, never asserted (docs/viewer.md has the table).
+#pragma once
+
+#include <array>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/volume_io.h"
+#include "json.h"
+#include "render.h"
+
+namespace tauview::bench {
+
+struct InteractiveVolume {
+  std::string name;                 // shown in the report
+  std::string path;                 // a file, builtin:NAME, or "generated:N" (N^3 uint8)
+  RawOptions raw;
+  std::optional<std::string> tf;    // a TF file; none = the volume's default TF
+  std::optional<double> threshold;  // data value
+};
+
+struct InteractiveConfig {
+  std::vector<InteractiveVolume> volumes;  // empty: the four (absent files skipped)
+  std::array<int, 2> size{875, 756};
+  int threads = 0;
+  Isa isa = Isa::automatic;
+  std::optional<Layout> layout;  // none: redundant where it needs under a quarter of RAM
+  double target_fps = 30;
+  double orbit_s = 2, orbit_deg = 180, drag_s = 2, interrupt_s = 0.5, event_hz = 120;
+  double step = 0.5;             // the viewer's default sample distance
+  int psnr_frames = 8;           // shown frames per scenario compared with a full render
+  std::optional<std::string> shared_dir;
+  std::FILE* log = stderr;
+};
+
+// One scenario on one volume; a figure that does not apply is empty (JSON null).
+struct InteractiveResult {
+  std::string scenario;  // orbit | tf-drag | interrupt
+  std::string volume, tf, layout;
+  std::array<int, 2> size{0, 0};
+  std::optional<double> fps_median, frame_ms_p50, frame_ms_p95, frame_ms_p99;
+  std::optional<double> scale_min, scale_median, latency_ms_p50, latency_ms_p95;
+  std::optional<double> first_refined_ms, full_quality_ms;
+  std::optional<bool> final_identical;
+  std::optional<double> psnr_median, cancel_ms;
+  int frames = 0;       // interactive frames shown
+  double full_ms = 0;   // one full render of the final view, by the loop's renderer, for scale
+};
+
+// Throws Error for unusable input (an explicit volume that cannot be read).
+std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c);
+
+Json interactive_json(const std::vector<InteractiveResult>& r);
+std::string format_interactive_text(const std::vector<InteractiveResult>& r);
+
+}  // namespace tauview::bench
