@@ -1,14 +1,15 @@
 #include "cli.h"
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cerrno>
-#include <cstdio>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include <unistd.h>
-
-#include <chrono>
 
 #include "error.h"
 #include "io/paraview_tf.h"
@@ -17,81 +18,88 @@ namespace tauview::cli {
 
 namespace {
 
-// --session FILE: the session's settings become defaults for options not given explicitly.
-void apply_session(Args& a) {
-  Session s = load_session(*a.get("session"));
-  auto def = [&](const std::string& key, const std::string& value) {
-    if (!a.values.count(key)) a.values[key] = value;
-  };
-  auto num = [](double x) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    return std::string(buf);
-  };
-  if (a.positional.empty()) a.positional.push_back(s.volume);
-  if (s.raw.dims) {
-    const auto& d = *s.raw.dims;
-    def("dims", std::to_string(d[0]) + "," + std::to_string(d[1]) + "," + std::to_string(d[2]));
-    def("type", sample_type_name(s.raw.type));
-    def("endian", s.raw.big_endian ? "big" : "little");
+// --help as "usage: tauview render VOLUME -o OUT [options]" and the option list; CLI11's own
+// usage line would list [OPTIONS] and the hidden operands.
+class HelpFormatter : public CLI::Formatter {
+ public:
+  explicit HelpFormatter(std::string usage) : usage_(std::move(usage)) {}
+  std::string make_usage(const CLI::App* app, std::string) const override {
+    return "usage: " + app->get_name() + " " + usage_ + "\n";
   }
-  if (s.raw.spacing) def("spacing", num(s.raw.spacing->x) + "," + num(s.raw.spacing->y) + "," + num(s.raw.spacing->z));
-  def("method", method_name(s.method));
-  def("step", num(s.step));
-  if (s.threshold) def("threshold", num(*s.threshold));
-  def("ert", num(s.ert));
-  if (s.window) def("range", num(s.window->lo) + "," + num(s.window->hi));
-  def("table-size", std::to_string(s.table_size));
-  if (!s.ess) a.flags.insert("no-ess");
-  def("zoom", num(s.view.zoom));
-  def("fov", num(s.view.fov_deg));
-  if (s.view.ortho) a.flags.insert("ortho");
-  a.session = std::move(s);
+  std::string make_description(const CLI::App*) const override { return ""; }
+
+ private:
+  std::string usage_;
+};
+
+// The option a CLI11 message is about: its first word that starts with '-'.
+std::string option_in(const std::string& message) {
+  size_t b = message.find('-');
+  while (b != std::string::npos && b > 0 && message[b - 1] != ' ') b = message.find('-', b + 1);
+  if (b == std::string::npos) return "";
+  size_t e = message.find_first_of(" :,", b);
+  return message.substr(b, e == std::string::npos ? std::string::npos : e - b);
 }
 
 }  // namespace
 
-Args parse(const std::vector<std::string>& argv, const std::vector<OptionSpec>& spec) {
-  Args a;
-  for (size_t i = 0; i < argv.size(); ++i) {
-    const std::string& arg = argv[i];
-    if (arg.size() > 2 && arg.compare(0, 2, "--") == 0) {
-      std::string name = arg.substr(2), value;
-      bool inline_value = false;
-      if (auto eq = name.find('='); eq != std::string::npos) {
-        value = name.substr(eq + 1), name = name.substr(0, eq), inline_value = true;
-      }
-      const OptionSpec* s = nullptr;
-      for (auto& o : spec)
-        if (o.name == name) s = &o;
-      if (!s) throw Error("unknown option --" + name + " (see --help)");
-      if (s->takes_value) {
-        if (!inline_value) {
-          if (i + 1 >= argv.size()) throw Error("option --" + name + " needs a value");
-          value = argv[++i];
-        }
-        a.values[name] = value;
-      } else {
-        if (inline_value) throw Error("option --" + name + " takes no value");
-        a.flags.insert(name);
-      }
-    } else {
-      a.positional.push_back(arg);
-    }
-  }
-  if (a.get("session") && !a.has("help")) apply_session(a);
-  return a;
+Parser::Parser(const std::string& name, const std::string& usage) : app_(std::make_unique<CLI::App>("", name)) {
+  app_->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  // Unknown options are collected and reported in our words (parse()).
+  app_->allow_extras();
+  auto f = std::make_shared<HelpFormatter>(usage);
+  f->column_width(26);
+  f->label("OPTIONS", "");
+  app_->formatter(f);
+  app_->set_help_flag("-h,--help", "show this help");
+  app_->add_option("operands", positional)->group("");  // VOLUME... (the usage line names them)
+  // --session is declared first so that its settings are in place before any explicit option
+  // is read (CLI11 reads options in declaration order): the command line wins.
+  option("--session", "FILE", "session file: defaults for volume, TF, camera and render settings",
+         [this](const std::string& path) {
+           session = load_session(path);
+           for (auto& apply : session_hooks_) apply(*session);
+         });
 }
 
-std::string usage_lines(const std::vector<OptionSpec>& spec) {
-  std::string out;
-  for (auto& o : spec) {
-    if (o.help.empty()) continue;
-    std::string left = "  --" + o.name + (o.takes_value ? " V" : "");
-    if (left.size() < 24) left.append(24 - left.size(), ' ');
-    out += left + " " + o.help + "\n";
+Parser::~Parser() = default;
+
+void Parser::option(const std::string& name, const std::string& value_hint, const std::string& help,
+                    std::function<void(const std::string&)> read) {
+  app_->add_option_function<std::string>(name, std::move(read), help)->type_name(value_hint);
+}
+
+void Parser::flag(const std::string& name, const std::string& help, std::function<void()> set) {
+  app_->add_flag_callback(name, std::move(set), help);
+}
+
+void Parser::on_session(std::function<void(const Session&)> apply) { session_hooks_.push_back(std::move(apply)); }
+
+std::string Parser::help() const { return app_->help(); }
+
+bool Parser::parse(const std::vector<std::string>& argv) {
+  // Before parsing: CLI11 reads the options (a bad --session among them) before it looks at --help.
+  for (const std::string& a : argv) {
+    if (a == "--") break;
+    if (a == "-h" || a == "--help") {
+      std::fputs(help().c_str(), stdout);
+      return false;
+    }
   }
-  return out;
+  std::vector<std::string> reversed(argv.rbegin(), argv.rend());  // CLI11 takes them last first
+  try {
+    app_->parse(reversed);
+  } catch (const CLI::ArgumentMismatch& e) {
+    throw Error("option " + option_in(e.what()) + " needs a value");
+  } catch (const CLI::ParseError& e) {
+    throw Error(e.what());
+  }
+  std::vector<std::string> rest = app_->remaining();
+  if (!rest.empty()) {
+    std::string name = rest[0].substr(0, rest[0].find('='));
+    throw Error("unknown option " + name + " (see --help)");
+  }
+  return true;
 }
 
 double to_double(const std::string& text, const std::string& option) {
@@ -126,128 +134,117 @@ std::array<int, 2> to_size(const std::string& text, const std::string& option) {
   return {w, h};
 }
 
-std::vector<OptionSpec> volume_options() {
-  return {{"session", true, "session file: defaults for volume, TF, camera and render settings"},
-          {"dims", true, "raw volume dimensions X,Y,Z"},
-          {"type", true, "raw sample type: uint8 | uint16 | int16 | float32"},
-          {"endian", true, "raw byte order: little (default) | big"},
-          {"spacing", true, "voxel spacing sx,sy,sz (default 1,1,1)"}};
+int read_table_size(const std::string& text) {
+  int n = to_int(text, "table-size");
+  if (n != 256 && n != 1024 && n != 4096) throw Error("--table-size must be 256, 1024 or 4096");
+  return n;
 }
 
-std::vector<OptionSpec> scene_options() {
-  return {{"tf", true, "transfer function JSON (default: derived from the volume)"},
-          {"method", true, "standard | preint | preint-simple | preint-exact | preint-full | reference"},
-          {"step", true, "sample distance d in world units (default 0.5)"},
-          {"threshold", true, "skip segments with s_max below this data value (0 = off)"},
-          {"ert", true, "early ray termination translucency (default 0.004, 0 = off)"},
-          {"range", true, "data window lo,hi mapped onto the table (default: type range / value range)"},
-          {"table-size", true, "summed table entries: 256 | 1024 | 4096"},
-          {"no-ess", false, "disable empty-space skipping"}};
+float read_ert(const std::string& text) {
+  double e = to_double(text, "ert");
+  if (!(e >= 0 && e < 1)) throw Error("--ert must be in [0, 1)");
+  return float(e);
 }
 
-std::vector<OptionSpec> camera_options() {
-  return {{"azimuth", true, "camera azimuth in degrees (0 = on +z)"},
-          {"elevation", true, "camera elevation in degrees"},
-          {"zoom", true, "magnification (default 1: bounding sphere fills the view)"},
-          {"fov", true, "vertical field of view in degrees (default 30)"},
-          {"ortho", false, "orthographic projection"}};
+std::optional<double> read_threshold(const std::string& text) {
+  double t = to_double(text, "threshold");
+  return t != 0 ? std::optional<double>(t) : std::nullopt;
 }
 
-std::vector<OptionSpec> engine_options() {
-  return {{"threads", true, "render threads (default: all cores)"},
-          {"isa", true, "scalar | sse4 | avx2 | avx512 | auto"},
-          {"layout", true, "voxel layout: plain | redundant"}};
+int read_threads(const std::string& text) {
+  int n = to_int(text, "threads");
+  if (n < 1 || n > 1024) throw Error("--threads must be between 1 and 1024");
+  return n;
 }
 
-std::vector<OptionSpec> concat(std::initializer_list<std::vector<OptionSpec>> lists) {
-  std::vector<OptionSpec> out;
-  for (auto& l : lists) out.insert(out.end(), l.begin(), l.end());
-  return out;
-}
-
-RawOptions read_raw_options(const Args& a) {
-  RawOptions r;
-  if (auto v = a.get("dims")) r.dims = parse_dims(*v, "--dims");
-  if (auto v = a.get("type")) r.type = parse_sample_type(*v);
-  if (auto v = a.get("endian")) {
-    if (*v == "big") r.big_endian = true;
-    else if (*v != "little") throw Error("--endian: expected little or big, got '" + *v + "'");
-  }
-  if (auto v = a.get("spacing")) {
-    Vec3 s = parse_vec3(*v, "--spacing");
+void add_volume_options(Parser& p, RawOptions& raw) {
+  p.option("--dims", "X,Y,Z", "raw volume dimensions (default: from a name_XxYxZ_type.raw file name)",
+           [&raw](const std::string& v) { raw.dims = parse_dims(v, "--dims"); });
+  p.option("--type", "T", "raw sample type: uint8 | uint16 | int16 | float32",
+           [&raw](const std::string& v) { raw.type = parse_sample_type(v); });
+  p.option("--endian", "E", "raw byte order: little (default) | big", [&raw](const std::string& v) {
+    if (v != "big" && v != "little") throw Error("--endian: expected little or big, got '" + v + "'");
+    raw.big_endian = v == "big";
+  });
+  p.option("--spacing", "SX,SY,SZ", "voxel spacing (default 1,1,1 or the file's)", [&raw](const std::string& v) {
+    Vec3 s = parse_vec3(v, "--spacing");
     if (!(s.x > 0 && s.y > 0 && s.z > 0)) throw Error("--spacing: each spacing must be positive");
-    r.spacing = s;
-  }
-  return r;
+    raw.spacing = s;
+  });
+  p.on_session([&raw](const Session& s) {
+    if (s.raw.dims) raw.dims = s.raw.dims, raw.type = s.raw.type, raw.big_endian = s.raw.big_endian;
+    if (s.raw.spacing) raw.spacing = s.raw.spacing;
+  });
 }
 
-OrbitParams read_orbit(const Args& a) {
-  OrbitParams p;
-  if (auto v = a.get("azimuth")) p.azimuth_deg = to_double(*v, "azimuth");
-  if (auto v = a.get("elevation")) p.elevation_deg = to_double(*v, "elevation");
-  if (auto v = a.get("zoom")) {
-    p.zoom = to_double(*v, "zoom");
-    if (!(p.zoom > 0)) throw Error("--zoom must be positive");
-  }
-  if (auto v = a.get("fov")) {
-    p.fov_deg = to_double(*v, "fov");
-    if (!(p.fov_deg > 0 && p.fov_deg < 180)) throw Error("--fov must be between 0 and 180 degrees");
-  }
-  p.ortho = a.flags.count("ortho") > 0;
-  return p;
+void add_scene_options(Parser& p, SceneOptions& s) {
+  p.option("--tf", "FILE", "transfer function JSON or ParaView preset (default: derived from the volume)",
+           [&s](const std::string& v) { s.tf_path = v; });
+  p.option("--method", "M", "standard | preint | preint-simple | preint-exact | preint-full | reference",
+           [&s](const std::string& v) { s.method = parse_method(v); });
+  p.option("--step", "D", "sample distance d in world units (default 0.5)", [&s](const std::string& v) {
+    s.step = to_double(v, "step");
+    if (!(s.step >= 1e-3 && s.step <= 1e3)) throw Error("--step must be between 0.001 and 1000");
+  });
+  p.option("--threshold", "T", "skip segments with s_max below this data value (0 = off)",
+           [&s](const std::string& v) { s.threshold = read_threshold(v); });
+  p.option("--ert", "E", "early ray termination translucency (default 0.004, 0 = off)",
+           [&s](const std::string& v) { s.ert = read_ert(v); });
+  p.option("--range", "LO,HI", "data window mapped onto the table (default: type range / value range)",
+           [&s](const std::string& v) {
+             auto c = v.find(',');
+             if (c == std::string::npos) throw Error("--range: expected lo,hi");
+             DataWindow w{to_double(v.substr(0, c), "range"), to_double(v.substr(c + 1), "range")};
+             if (!(w.hi > w.lo)) throw Error("--range: lo must be below hi");
+             s.range = w;
+           });
+  p.option("--table-size", "N", "summed table entries: 256 | 1024 | 4096",
+           [&s](const std::string& v) { s.table_size = read_table_size(v); });
+  p.flag("--no-ess", "disable empty-space skipping", [&s] { s.ess = false; });
+  p.on_session([&s](const Session& ses) {
+    s.tf = ses.tf;
+    s.method = ses.method, s.step = ses.step, s.threshold = ses.threshold, s.ert = ses.ert;
+    s.range = ses.window, s.table_size = ses.table_size, s.ess = ses.ess;
+  });
 }
 
-Camera read_camera(const Args& a, double radius) {
-  if (a.session && !a.has("azimuth") && !a.has("elevation")) {
-    OrbitParams o = read_orbit(a);  // zoom, fov, ortho: explicit or from the session
-    ViewState v = a.session->view;
-    v.zoom = o.zoom, v.fov_deg = o.fov_deg, v.ortho = o.ortho;
+void add_camera_options(Parser& p, CameraOptions& c) {
+  p.option("--azimuth", "DEG", "camera azimuth in degrees (0 = on +z)", [&c](const std::string& v) {
+    c.orbit.azimuth_deg = to_double(v, "azimuth"), c.angles_given = true;
+  });
+  p.option("--elevation", "DEG", "camera elevation in degrees", [&c](const std::string& v) {
+    c.orbit.elevation_deg = to_double(v, "elevation"), c.angles_given = true;
+  });
+  p.option("--zoom", "Z", "magnification (default 1: bounding sphere fills the view)", [&c](const std::string& v) {
+    c.orbit.zoom = to_double(v, "zoom");
+    if (!(c.orbit.zoom > 0)) throw Error("--zoom must be positive");
+  });
+  p.option("--fov", "DEG", "vertical field of view in degrees (default 30)", [&c](const std::string& v) {
+    c.orbit.fov_deg = to_double(v, "fov");
+    if (!(c.orbit.fov_deg > 0 && c.orbit.fov_deg < 180)) throw Error("--fov must be between 0 and 180 degrees");
+  });
+  p.flag("--ortho", "orthographic projection", [&c] { c.orbit.ortho = true; });
+  p.on_session([&c](const Session& s) {
+    c.orbit.zoom = s.view.zoom, c.orbit.fov_deg = s.view.fov_deg, c.orbit.ortho = s.view.ortho;
+    c.view = s.view;
+  });
+}
+
+Camera read_camera(const CameraOptions& c, double radius) {
+  if (c.view && !c.angles_given) {
+    ViewState v = *c.view;  // orientation and pan from the session; zoom, fov, ortho as read
+    v.zoom = c.orbit.zoom, v.fov_deg = c.orbit.fov_deg, v.ortho = c.orbit.ortho;
     return camera_from_view(v, radius);
   }
-  return orbit_camera(read_orbit(a), radius);
+  return orbit_camera(c.orbit, radius);
 }
 
-SceneOptions read_scene_options(const Args& a) {
-  SceneOptions s;
-  s.tf_path = a.get("tf");
-  if (!s.tf_path && a.session) s.tf = a.session->tf;
-  if (auto v = a.get("method")) s.method = parse_method(*v);
-  if (auto v = a.get("step")) {
-    s.step = to_double(*v, "step");
-    if (!(s.step >= 1e-3 && s.step <= 1e3)) throw Error("--step must be between 0.001 and 1000");
-  }
-  if (auto v = a.get("threshold")) {
-    double t = to_double(*v, "threshold");
-    if (t != 0) s.threshold = t;
-  }
-  if (auto v = a.get("ert")) {
-    double e = to_double(*v, "ert");
-    if (!(e >= 0 && e < 1)) throw Error("--ert must be in [0, 1)");
-    s.ert = float(e);
-  }
-  if (auto v = a.get("range")) {
-    auto c = v->find(',');
-    if (c == std::string::npos) throw Error("--range: expected lo,hi");
-    DataWindow w{to_double(v->substr(0, c), "range"), to_double(v->substr(c + 1), "range")};
-    if (!(w.hi > w.lo)) throw Error("--range: lo must be below hi");
-    s.range = w;
-  }
-  if (auto v = a.get("table-size")) {
-    s.table_size = to_int(*v, "table-size");
-    if (s.table_size != 256 && s.table_size != 1024 && s.table_size != 4096)
-      throw Error("--table-size must be 256, 1024 or 4096");
-  }
-  s.ess = a.flags.count("no-ess") == 0;
-  return s;
-}
-
-void read_engine_options(const Args& a, RenderOptions& o) {
-  if (auto v = a.get("threads")) {
-    o.threads = to_int(*v, "threads");
-    if (o.threads < 1 || o.threads > 1024) throw Error("--threads must be between 1 and 1024");
-  }
-  if (auto v = a.get("isa")) o.isa = parse_isa(*v);
-  if (auto v = a.get("layout")) o.layout = parse_layout(*v);
+void add_engine_options(Parser& p, RenderOptions& o) {
+  p.option("--threads", "N", "render threads (default: all cores)",
+           [&o](const std::string& v) { o.threads = read_threads(v); });
+  p.option("--isa", "ISA", "scalar | sse4 | avx2 | avx512 | auto", [&o](const std::string& v) { o.isa = parse_isa(v); });
+  p.option("--layout", "L", "voxel layout: plain | redundant",
+           [&o](const std::string& v) { o.layout = parse_layout(v); });
 }
 
 TransferFunction load_tf_or_default(const std::optional<std::string>& path, const Volume& v) {

@@ -1,12 +1,25 @@
-// Command-line parsing shared by the subcommands. Every bad argument throws tauview::Error with
-// one line naming the option; main() prints it and exits 1.
+// Command-line parsing shared by the subcommands, on CLI11. Every bad argument throws
+// tauview::Error with one line naming the option; main() prints "tauview: <line>" and exits 1.
+//
+// Adding an option is a one-place change: one call in the function that declares its group
+// (add_scene_options() and friends below, or the command's own spec in cmd_*.cpp), e.g.
+//
+//   p.option("--shade", "MODE", "lighting: off | headlight (default off)",
+//            [&s](const std::string& v) { s.shade = parse_shade(v); });
+//   p.flag("--frame-log", "print one line per frame", [&s] { s.frame_log = true; });
+//
+// That one declaration gives the option its name, its --help line (the help is generated from
+// it) and the code that checks the value and stores it in the command's settings struct. A
+// setting that a session file also holds gets one more line in the group's p.on_session() hook;
+// the session's values are applied before the explicit options, so the command line wins.
+// Errors from the read code are tauview::Error with the option's name ("--step must be ...").
 #pragma once
 
 #include <array>
 #include <cstdio>
-#include <map>
+#include <functional>
+#include <memory>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -17,56 +30,63 @@
 #include "tables.h"
 #include "transfer_function.h"
 
+namespace CLI {
+class App;
+}
+
 namespace tauview::cli {
 
-struct OptionSpec {
-  std::string name;   // without the leading --
-  bool takes_value;
-  std::string help;   // "" hides it from --help
-};
+// One command's parser. Options are read in the order they were declared (--session first),
+// once each; a repeated option takes its last value.
+class Parser {
+ public:
+  // `name` as typed ("tauview render"); `usage` is the first line of --help after the name.
+  Parser(const std::string& name, const std::string& usage);
+  ~Parser();
+  Parser(const Parser&) = delete;
+  Parser& operator=(const Parser&) = delete;
 
-struct Args {
-  std::vector<std::string> positional;
-  std::map<std::string, std::string> values;
-  std::set<std::string> flags;
-  // Set by parse() from --session FILE: its values were merged in as defaults that explicit
-  // options override; the TF and camera orientation are read from here.
-  std::optional<Session> session;
-  bool has(const std::string& n) const { return values.count(n) || flags.count(n); }
-  std::optional<std::string> get(const std::string& n) const {
-    auto it = values.find(n);
-    return it == values.end() ? std::nullopt : std::optional<std::string>(it->second);
-  }
-};
+  // An option with one value (--name V or --name=V). `read` checks and stores it; it throws
+  // Error naming the option. `value_hint` shows in --help ("X,Y,Z", "FILE", ...).
+  void option(const std::string& name, const std::string& value_hint, const std::string& help,
+              std::function<void(const std::string&)> read);
+  // An option without a value.
+  void flag(const std::string& name, const std::string& help, std::function<void()> set);
+  // Runs with the --session file's settings before any explicit option is read.
+  void on_session(std::function<void(const Session&)> apply);
 
-// Accepts --name value and --name=value. Throws Error for unknown options or missing values.
-// With --session FILE, the session's settings fill every option not given explicitly (and the
-// VOLUME when none is given).
-Args parse(const std::vector<std::string>& argv, const std::vector<OptionSpec>& spec);
-std::string usage_lines(const std::vector<OptionSpec>& spec);
+  // Returns false when --help was asked for (the help is printed on stdout; exit 0).
+  // Throws Error for unknown options, missing values and bad values.
+  bool parse(const std::vector<std::string>& argv);
+  std::string help() const;
+
+  std::vector<std::string> positional;  // VOLUME... and other operands
+  std::optional<Session> session;       // from --session FILE
+
+ private:
+  std::unique_ptr<CLI::App> app_;
+  std::vector<std::function<void(const Session&)>> session_hooks_;
+};
 
 double to_double(const std::string& text, const std::string& option);
 int to_int(const std::string& text, const std::string& option);
 std::array<float, 3> to_rgb(const std::string& text, const std::string& option);
 // "W" or "WxH".
 std::array<int, 2> to_size(const std::string& text, const std::string& option);
+// The checks shared by render, the viewer and the bench.
+int read_table_size(const std::string& text);
+float read_ert(const std::string& text);
+std::optional<double> read_threshold(const std::string& text);  // 0 = off
+int read_threads(const std::string& text);
 
-// [SECTION] Options shared by render, bench and the viewer
+// [SECTION] Option groups shared by render, bench, info, convert and the viewer
 
-std::vector<OptionSpec> volume_options();  // --session --dims --type --endian --spacing
-std::vector<OptionSpec> scene_options();   // --tf --method --step --threshold --ert --range --table-size --no-ess
-std::vector<OptionSpec> camera_options();  // --azimuth --elevation --zoom --fov --ortho
-std::vector<OptionSpec> engine_options();  // --threads --isa --layout
-std::vector<OptionSpec> concat(std::initializer_list<std::vector<OptionSpec>> lists);
-
-RawOptions read_raw_options(const Args& a);
-OrbitParams read_orbit(const Args& a);
-// The session's camera (quaternion) unless --azimuth or --elevation is given; else orbit_camera.
-Camera read_camera(const Args& a, double radius);
+// --dims --type --endian --spacing (and the session's raw settings).
+void add_volume_options(Parser& p, RawOptions& raw);
 
 struct SceneOptions {
   std::optional<std::string> tf_path;
-  std::optional<TransferFunction> tf;  // from --session when no --tf is given
+  std::optional<TransferFunction> tf;  // from --session (--tf wins, see load_tf_or_default)
   Method method = Method::preint;
   double step = 0.5;
   std::optional<double> threshold;
@@ -75,8 +95,21 @@ struct SceneOptions {
   int table_size = 256;
   bool ess = true;
 };
-SceneOptions read_scene_options(const Args& a);
-void read_engine_options(const Args& a, RenderOptions& o);
+// --tf --method --step --threshold --ert --range --table-size --no-ess
+void add_scene_options(Parser& p, SceneOptions& s);
+
+struct CameraOptions {
+  OrbitParams orbit;
+  bool angles_given = false;       // --azimuth or --elevation
+  std::optional<ViewState> view;   // the session's camera
+};
+// --azimuth --elevation --zoom --fov --ortho
+void add_camera_options(Parser& p, CameraOptions& c);
+// The session's camera (quaternion) unless --azimuth or --elevation is given; else orbit_camera.
+Camera read_camera(const CameraOptions& c, double radius);
+
+// --threads --isa --layout
+void add_engine_options(Parser& p, RenderOptions& o);
 
 // Loads the TF from the path (our JSON or a ParaView preset, see paraview_tf.h), or the volume's
 // default TF.

@@ -10,111 +10,74 @@
 
 namespace tauview {
 
-namespace {
-
-std::vector<cli::OptionSpec> bench_spec() {
-  return cli::concat(
-      {{{"scene", true, "table1 (default) | large | all"},
-        {"volume", true, "volume of the table1 scene (default ../shared/data/neghip_64x64x64_uint8.raw)"},
-        {"tf", true, "transfer function of the table1 scene (default ../shared/tf/table1.json)"},
-        {"size", true, "image size W or WxH (default 256; large scene 512)"},
-        {"views", true, "views in the orbit (default 16)"},
-        {"orbit-deg", true, "total azimuth arc of the orbit in degrees (default 360)"},
-        {"reps", true, "repetitions of the orbit per variant (default 5)"},
-        {"threshold", true, "skip segments with s_max below this data value (default 32, 0 = off)"},
-        {"ert", true, "early ray termination translucency (default 0.004)"},
-        {"reference-step", true, "ground-truth sub-step in grid units (default 0.0625; large scene 0.125)"},
-        {"table-size", true, "summed and point table entries of every row: 256 (default) | 1024 | 4096"},
-        {"json", false, "print one JSON object on stdout instead of the tables"},
-        {"report", true, "write table1.md, figure4.png, error maps, tradeoff.png/.csv to DIR"},
-        {"no-sweep", false, "skip the d sweep (trade-off curve)"},
-        {"quiet", false, "no progress lines on stderr"},
-        {"help", false, "show this help"}},
-       cli::volume_options(), cli::camera_options(),
-       {{"threads", true, "render threads (default: all cores)"},
-        {"isa", true, "scalar | sse4 | avx2 | avx512 | auto (default auto = best available)"},
-        {"layout", true, "voxel layout: plain | redundant | both (default both)"}}});
-}
-
-}  // namespace
-
 int cmd_bench(const std::vector<std::string>& argv) {
-  auto spec = bench_spec();
-  cli::Args a = cli::parse(argv, spec);
-  if (a.has("help")) {
-    std::printf("usage: tauview bench [options]\n%s", cli::usage_lines(spec).c_str());
-    return 0;
-  }
+  cli::Parser p("tauview bench", "[options]");
   bench::BenchConfig c;
-  // --session FILE: its volume (unless --volume), read options, TF (unless --tf), threshold,
-  // ERT, zoom, fov, projection and table size become the table1 scene's; its method, d and
-  // orientation do not apply (the bench renders every method and d over an orbit).
-  if (a.session) {
-    if (!a.positional.empty() && a.positional[0] == a.session->volume && a.positional.size() == 1) {
-      if (!a.has("volume")) c.volume = a.positional[0];
-      a.positional.clear();
-    }
-    if (!a.has("tf")) c.tf_value = a.session->tf;
-  }
-  if (!a.positional.empty()) throw Error("bench takes no positional arguments (use --volume), got '" + a.positional[0] + "'");
-  if (auto v = a.get("scene")) {
-    if (*v != "table1" && *v != "large" && *v != "all") throw Error("--scene: expected table1, large or all, got '" + *v + "'");
-    c.scenes = *v;
-  }
-  if (auto v = a.get("volume")) c.volume = v;
-  c.raw = cli::read_raw_options(a);
-  c.tf = a.get("tf");
-  if (auto v = a.get("table-size")) {
-    c.table_size = cli::to_int(*v, "table-size");
-    if (c.table_size != 256 && c.table_size != 1024 && c.table_size != 4096)
-      throw Error("--table-size must be 256, 1024 or 4096");
-  }
-  if (auto v = a.get("size")) c.size = cli::to_size(*v, "size");
-  if (auto v = a.get("views")) {
-    c.views = cli::to_int(*v, "views");
+  bool json = false;
+  std::optional<std::string> report;
+  cli::CameraOptions cam;
+  cam.orbit = c.orbit;  // the bench's camera defaults differ from render's (elevation 20)
+  p.option("--scene", "S", "table1 (default) | large | all", [&](const std::string& v) {
+    if (v != "table1" && v != "large" && v != "all") throw Error("--scene: expected table1, large or all, got '" + v + "'");
+    c.scenes = v;
+  });
+  p.option("--volume", "VOLUME", "volume of the table1 scene (default ../shared/data/neghip_64x64x64_uint8.raw)",
+           [&](const std::string& v) { c.volume = v; });
+  p.option("--tf", "FILE", "transfer function of the table1 scene (default ../shared/tf/table1.json)",
+           [&](const std::string& v) { c.tf = v; });
+  p.option("--size", "WxH", "image size W or WxH (default 256; large scene 512)",
+           [&](const std::string& v) { c.size = cli::to_size(v, "size"); });
+  p.option("--views", "N", "views in the orbit (default 16)", [&](const std::string& v) {
+    c.views = cli::to_int(v, "views");
     if (c.views < 1 || c.views > 360) throw Error("--views must be between 1 and 360");
-  }
-  if (auto v = a.get("orbit-deg")) {
-    c.orbit_deg = cli::to_double(*v, "orbit-deg");
+  });
+  p.option("--orbit-deg", "DEG", "total azimuth arc of the orbit in degrees (default 360)", [&](const std::string& v) {
+    c.orbit_deg = cli::to_double(v, "orbit-deg");
     if (!(c.orbit_deg >= 0 && c.orbit_deg <= 3600)) throw Error("--orbit-deg must be between 0 and 3600");
-  }
-  if (auto v = a.get("reps")) {
-    c.reps = cli::to_int(*v, "reps");
+  });
+  p.option("--reps", "N", "repetitions of the orbit per variant (default 5)", [&](const std::string& v) {
+    c.reps = cli::to_int(v, "reps");
     if (c.reps < 1 || c.reps > 1000) throw Error("--reps must be between 1 and 1000");
-  }
-  if (auto v = a.get("threshold")) {
-    double t = cli::to_double(*v, "threshold");
-    c.threshold = t != 0 ? std::optional<double>(t) : std::nullopt;
-  }
-  if (auto v = a.get("ert")) {
-    double e = cli::to_double(*v, "ert");
-    if (!(e >= 0 && e < 1)) throw Error("--ert must be in [0, 1)");
-    c.ert = float(e);
-  }
-  // The bench's camera defaults differ from render's (elevation 20); read_orbit sees only the
-  // options given.
-  OrbitParams o = cli::read_orbit(a);
-  c.orbit.azimuth_deg = a.has("azimuth") ? o.azimuth_deg : 0;
-  c.orbit.elevation_deg = a.has("elevation") ? o.elevation_deg : 20;
-  c.orbit.zoom = o.zoom, c.orbit.fov_deg = o.fov_deg, c.orbit.ortho = o.ortho;
-  if (auto v = a.get("threads")) {
-    c.threads = cli::to_int(*v, "threads");
-    if (c.threads < 1 || c.threads > 1024) throw Error("--threads must be between 1 and 1024");
-  }
-  if (auto v = a.get("isa")) c.isa = parse_isa(*v);
-  if (auto v = a.get("layout")) {
-    if (*v == "both") c.layouts = {Layout::plain, Layout::redundant};
-    else c.layouts = {parse_layout(*v)};
-  }
-  if (auto v = a.get("reference-step")) {
-    c.reference_step = cli::to_double(*v, "reference-step");
-    if (!(c.reference_step >= 1.0 / 256 && c.reference_step <= 1)) throw Error("--reference-step must be between 1/256 and 1");
-    c.large_reference_step = c.reference_step;
-  }
-  c.sweep = !a.has("no-sweep");
-  const bool json = a.has("json");
-  if (a.has("quiet")) c.log = nullptr;
-  std::optional<std::string> report = a.get("report");
+  });
+  p.option("--threshold", "T", "skip segments with s_max below this data value (default 32, 0 = off)",
+           [&](const std::string& v) { c.threshold = cli::read_threshold(v); });
+  p.option("--ert", "E", "early ray termination translucency (default 0.004)",
+           [&](const std::string& v) { c.ert = cli::read_ert(v); });
+  p.option("--reference-step", "S", "ground-truth sub-step in grid units (default 0.0625; large scene 0.125)",
+           [&](const std::string& v) {
+             c.reference_step = cli::to_double(v, "reference-step");
+             if (!(c.reference_step >= 1.0 / 256 && c.reference_step <= 1))
+               throw Error("--reference-step must be between 1/256 and 1");
+             c.large_reference_step = c.reference_step;
+           });
+  p.option("--table-size", "N", "summed and point table entries of every row: 256 (default) | 1024 | 4096",
+           [&](const std::string& v) { c.table_size = cli::read_table_size(v); });
+  p.flag("--json", "print one JSON object on stdout instead of the tables", [&] { json = true; });
+  p.option("--report", "DIR", "write table1.md, figure4.png, error maps, tradeoff.png/.csv to DIR",
+           [&](const std::string& v) { report = v; });
+  p.flag("--no-sweep", "skip the d sweep (trade-off curve)", [&] { c.sweep = false; });
+  p.flag("--quiet", "no progress lines on stderr", [&] { c.log = nullptr; });
+  cli::add_volume_options(p, c.raw);
+  cli::add_camera_options(p, cam);
+  p.option("--threads", "N", "render threads (default: all cores)",
+           [&](const std::string& v) { c.threads = cli::read_threads(v); });
+  p.option("--isa", "ISA", "scalar | sse4 | avx2 | avx512 | auto (default auto = best available)",
+           [&](const std::string& v) { c.isa = parse_isa(v); });
+  p.option("--layout", "L", "voxel layout: plain | redundant | both (default both)", [&](const std::string& v) {
+    if (v == "both") c.layouts = {Layout::plain, Layout::redundant};
+    else c.layouts = {parse_layout(v)};
+  });
+  // --session FILE: its volume, read options, TF, threshold, ERT, zoom, fov, projection and table
+  // size become the table1 scene's (explicit options still win); its method, d and orientation
+  // do not apply (the bench renders every method and d over an orbit).
+  p.on_session([&](const Session& s) {
+    c.volume = s.volume, c.tf_value = s.tf, c.ert = s.ert, c.table_size = s.table_size;
+    if (s.threshold) c.threshold = s.threshold;  // a session without one keeps the bench's 32
+  });
+  if (!p.parse(argv)) return 0;
+  if (!p.positional.empty())
+    throw Error("bench takes no positional arguments (use --volume), got '" + p.positional[0] + "'");
+  c.orbit = cam.orbit;  // azimuth = the first view
   if (report) {
     std::error_code ec;
     std::filesystem::create_directories(*report, ec);

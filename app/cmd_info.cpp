@@ -10,15 +10,13 @@
 namespace tauview {
 
 int cmd_info(const std::vector<std::string>& argv) {
-  auto spec = cli::concat({{{"help", false, "show this help"}}, cli::volume_options()});
-  cli::Args a = cli::parse(argv, spec);
-  if (a.has("help")) {
-    std::printf("usage: tauview info VOLUME... [raw options]\n%s", cli::usage_lines(spec).c_str());
-    return 0;
-  }
-  if (a.positional.empty()) throw Error("info needs at least one VOLUME");
-  RawOptions raw = cli::read_raw_options(a);
-  for (const std::string& path : a.positional) {
+  cli::Parser p("tauview info", "VOLUME... [options]");
+  RawOptions raw;
+  cli::add_volume_options(p, raw);
+  if (!p.parse(argv)) return 0;
+  if (p.positional.empty() && p.session) p.positional.push_back(p.session->volume);
+  if (p.positional.empty()) throw Error("info needs at least one VOLUME");
+  for (const std::string& path : p.positional) {
     VolumeMeta meta;
     Volume v;
     {

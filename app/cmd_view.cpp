@@ -10,35 +10,35 @@
 
 namespace tauview {
 
-namespace {
-
-std::vector<cli::OptionSpec> view_spec() {
-  return cli::concat({{{"window", true, "window size WxH in screen units (default: last size, else 1280x800)"},
-                       {"background", true, "background colour R,G,B in [0, 1]"},
-                       {"screenshot", true, "save the window as PNG once the image is complete, then exit"},
-                       {"frames", true, "with --screenshot: display frames to draw first (default 3)"},
-                       {"save-render", true, "with --screenshot: also save the rendered image as PNG"},
-                       {"ini", true, "layout file (default $XDG_CONFIG_HOME/tauview/imgui.ini)"},
-                       {"no-ini", false, "neither read nor write a layout file"},
-                       {"help", false, "show this help"}},
-                      cli::volume_options(), cli::scene_options(), cli::camera_options(), cli::engine_options()});
-}
-
-}  // namespace
-
 int cmd_view(const std::vector<std::string>& argv) {
-  auto spec = view_spec();
-  cli::Args a = cli::parse(argv, spec);
-  if (a.has("help")) {
-    std::printf("usage: tauview [view] [VOLUME] [options]   (default VOLUME: builtin:%s)\n%s", kDefaultBuiltin,
-                cli::usage_lines(spec).c_str());
-    return 0;
-  }
-  if (a.positional.size() > 1) throw Error("the viewer takes at most one VOLUME (a file or builtin:NAME)");
+  cli::Parser p("tauview", "[view] [VOLUME] [options]   (default VOLUME: builtin:" + std::string(kDefaultBuiltin) + ")");
   ui::ViewerConfig cfg;
-  if (!a.positional.empty()) cfg.volume = a.positional[0];
-  cfg.raw = cli::read_raw_options(a);
-  cli::SceneOptions so = cli::read_scene_options(a);
+  cli::SceneOptions so;
+  cli::CameraOptions cam;
+  bool frames_given = false;
+  p.option("--window", "WxH", "window size in screen units (default: last size, else 1280x800)",
+           [&](const std::string& v) { cfg.window_size = cli::to_size(v, "window"); });
+  p.option("--background", "R,G,B", "background colour in [0, 1]",
+           [&](const std::string& v) { cfg.background = cli::to_rgb(v, "background"); });
+  p.option("--screenshot", "FILE", "save the window as PNG once the image is complete, then exit",
+           [&](const std::string& v) { cfg.screenshot = v; });
+  p.option("--frames", "N", "with --screenshot: display frames to draw first (default 3)", [&](const std::string& v) {
+    cfg.frames = cli::to_int(v, "frames"), frames_given = true;
+    if (cfg.frames < 1 || cfg.frames > 100000) throw Error("--frames must be between 1 and 100000");
+  });
+  p.option("--save-render", "FILE", "with --screenshot: also save the rendered image as PNG",
+           [&](const std::string& v) { cfg.render_screenshot = v; });
+  p.option("--ini", "FILE", "layout file (default $XDG_CONFIG_HOME/tauview/imgui.ini)",
+           [&](const std::string& v) { cfg.ini_path = v; });
+  p.flag("--no-ini", "neither read nor write a layout file", [&] { cfg.no_ini = true; });
+  cli::add_volume_options(p, cfg.raw);
+  cli::add_scene_options(p, so);
+  cli::add_camera_options(p, cam);
+  cli::add_engine_options(p, cfg.options);
+  if (!p.parse(argv)) return 0;
+  if (p.positional.empty() && p.session) p.positional.push_back(p.session->volume);
+  if (p.positional.size() > 1) throw Error("the viewer takes at most one VOLUME (a file or builtin:NAME)");
+  if (!p.positional.empty()) cfg.volume = p.positional[0];
   // The TF file is read now, so a bad one is an error on the command line, not in a window.
   // Our JSON or a ParaView preset (by content); else the --session TF, if any.
   // It is read again with the volume, so ParaView presets over [0, 1] stretch to its range.
@@ -54,25 +54,14 @@ int cmd_view(const std::vector<std::string>& argv) {
     throw Error("preint-full needs a table size of 256 (--table-size " + std::to_string(so.table_size) + ")");
   cfg.options.ert = so.ert;
   cfg.options.ess = so.ess;
-  cli::read_engine_options(a, cfg.options);
-  cfg.orbit = cli::read_orbit(a);
+  cfg.orbit = cam.orbit;
   // A session's camera orientation, unless the command line gives angles (as read_camera does).
-  if (a.session && !a.has("azimuth") && !a.has("elevation")) {
-    cfg.orientation = a.session->view.orientation;
-    cfg.orbit.pan_x = a.session->view.pan_x, cfg.orbit.pan_y = a.session->view.pan_y;
+  if (cam.view && !cam.angles_given) {
+    cfg.orientation = cam.view->orientation;
+    cfg.orbit.pan_x = cam.view->pan_x, cfg.orbit.pan_y = cam.view->pan_y;
   }
-  if (auto v = a.get("window")) cfg.window_size = cli::to_size(*v, "window");
-  if (auto v = a.get("background")) cfg.background = cli::to_rgb(*v, "background");
-  if (auto v = a.get("screenshot")) cfg.screenshot = *v;
-  if (auto v = a.get("frames")) {
-    cfg.frames = cli::to_int(*v, "frames");
-    if (cfg.frames < 1 || cfg.frames > 100000) throw Error("--frames must be between 1 and 100000");
-  }
-  if (auto v = a.get("save-render")) cfg.render_screenshot = *v;
   if (cfg.render_screenshot && !cfg.screenshot) throw Error("--save-render needs --screenshot");
-  if (a.has("frames") && !cfg.screenshot) throw Error("--frames needs --screenshot");
-  if (auto v = a.get("ini")) cfg.ini_path = *v;
-  cfg.no_ini = a.has("no-ini");
+  if (frames_given && !cfg.screenshot) throw Error("--frames needs --screenshot");
   return ui::run_viewer(cfg);
 }
 
