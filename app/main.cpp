@@ -18,7 +18,8 @@ void print_usage() {
       "       tauview info VOLUME...               dims, type, spacing, value range, histogram\n"
       "       tauview bench [options]              the paper's Table 1 benchmark\n"
       "       tauview convert IN OUT.nrrd|.mha     save any readable volume\n"
-      "VOLUME is a file (raw needs --dims and --type; .gz is read through zlib) or builtin:NAME\n"
+      "VOLUME is a file (raw needs --dims and --type unless named NAME_XxYxZ_TYPE.raw; .gz is read\n"
+      "through zlib) or builtin:NAME\n"
       "(builtin:nested-spheres, builtin:marschner-lobb, builtin:ramp).\n"
       "Run 'tauview COMMAND --help' for the options of a command.\n");
 }

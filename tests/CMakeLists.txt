@@ -42,3 +42,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/io.cmake OPTIONAL)
 # ui.cmake guards its GL tests itself: its render-thread test runs without the UI (TSan pass).
 include(${CMAKE_CURRENT_SOURCE_DIR}/ui.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)
+
+# `tauview render` checked on the pixels it writes (named raw files, a closed-form slab).
+tauview_test(cli_image_test SOURCES cli_image_test.cpp LABELS unit)
+target_compile_definitions(cli_image_test PRIVATE TAUVIEW_EXE="$<TARGET_FILE:tauview>")
+add_dependencies(cli_image_test tauview)

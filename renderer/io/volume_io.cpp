@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <regex>
 #include <vector>
 
 #include "../error.h"
@@ -237,7 +238,7 @@ Volume decode_owned(uint8_t* bytes, size_t size, const RawOptions& opts, const s
 }  // namespace
 
 Volume decode_raw(const uint8_t* bytes, size_t size, const RawOptions& opts, const std::string& what) {
-  if (!opts.dims) throw Error(what + ": a raw volume needs --dims X,Y,Z (and --type)");
+  if (!opts.dims) throw Error(what + ": a raw volume needs --dims X,Y,Z (and --type), or a name like NAME_64x64x64_uint8.raw");
   const auto& d = *opts.dims;
   const uint64_t expected = checked_volume_bytes(d, sample_type_bytes(opts.type), what);
   if (uint64_t(size) != expected)
@@ -255,7 +256,7 @@ Volume read_raw(const std::string& path, const RawOptions& opts, const Progress&
   if (fs::is_directory(path, ec)) throw Error(path + ": is a directory, not a raw volume");
   // A device or FIFO would block or never end (gzopen on a FIFO waits for a writer).
   if (!fs::is_regular_file(path, ec)) throw Error(path + ": not a regular file");
-  if (!opts.dims) throw Error(path + ": a raw volume needs --dims X,Y,Z (and --type)");
+  if (!opts.dims) throw Error(path + ": a raw volume needs --dims X,Y,Z (and --type), or a name like NAME_64x64x64_uint8.raw");
   const auto& d = *opts.dims;
   const uint64_t expected = checked_volume_bytes(d, sample_type_bytes(opts.type), path);
   const bool gz = ends_with(path, ".gz");
@@ -384,7 +385,20 @@ void reorient_to_physical(Volume& v, const std::array<double, 9>& dir, VolumeMet
 
 // [SECTION] Dispatch
 
-Volume load_volume(const std::string& spec, const RawOptions& opts, const Progress& progress, VolumeMeta* meta) {
+bool raw_options_from_name(const std::string& path, RawOptions& opts) {
+  if (opts.dims || path.rfind("builtin:", 0) == 0) return false;
+  static const std::regex re(R"((\d{1,9})x(\d{1,9})x(\d{1,9})_(uint8|uint16|int16|float32)\.raw(\.gz)?$)");
+  std::smatch m;
+  const std::string name = std::filesystem::path(path).filename().string();
+  if (!std::regex_search(name, m, re)) return false;
+  opts.dims = std::array<int64_t, 3>{std::stoll(m[1]), std::stoll(m[2]), std::stoll(m[3])};
+  opts.type = parse_sample_type(m[4]);
+  return true;
+}
+
+Volume load_volume(const std::string& spec, const RawOptions& given, const Progress& progress, VolumeMeta* meta) {
+  RawOptions opts = given;
+  raw_options_from_name(spec, opts);
   VolumeMeta local;
   VolumeMeta& m = meta ? *meta : local;
   m = VolumeMeta{};

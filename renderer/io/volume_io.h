@@ -47,7 +47,12 @@ struct VolumeMeta {
   std::string note;               // e.g. non-uniform DICOM slice spacing
 };
 
-// Reads `spec` (a path or builtin:NAME). Raw files need opts.dims. Throws Error.
+// Raw files named like "bonsai_256x256x128_uint16.raw[.gz]" carry their dims and sample type:
+// fills opts.dims and opts.type from such a name when opts.dims is unset. Returns whether it did.
+bool raw_options_from_name(const std::string& path, RawOptions& opts);
+
+// Reads `spec` (a path or builtin:NAME). Raw files need opts.dims, or a name that gives them
+// (raw_options_from_name). Throws Error.
 Volume load_volume(const std::string& spec, const RawOptions& opts, const Progress& progress = {},
                    VolumeMeta* meta = nullptr);
 
