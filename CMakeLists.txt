@@ -42,6 +42,7 @@ endif()
 
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(glm REQUIRED)
 
 # [SECTION] Targets
 add_subdirectory(renderer)

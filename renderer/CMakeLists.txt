@@ -1,4 +1,6 @@
-# The raycaster library: threads, SIMD and the standard library only (no GL, ImGui or GLFW).
+# The raycaster library: threads, SIMD and the standard library only (no GL, ImGui or GLFW);
+# GLM's headers for the camera's matrix input (from_inverse_view_projection; glm::glm is found
+# at the top so that every directory linking the renderer sees it).
 add_library(tauview_renderer STATIC
   camera.cpp
   json.cpp
@@ -10,7 +12,7 @@ add_library(tauview_renderer STATIC
   volume.cpp
 )
 target_include_directories(tauview_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tauview_renderer PUBLIC Threads::Threads PRIVATE tauview_warnings)
+target_link_libraries(tauview_renderer PUBLIC Threads::Threads glm::glm PRIVATE tauview_warnings)
 
 # SIMD kernels per ISA (adds sources to tauview_renderer).
 include(${CMAKE_CURRENT_SOURCE_DIR}/simd/simd.cmake)

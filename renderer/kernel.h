@@ -30,6 +30,9 @@ struct RayFrame {
   float dir[3] = {};  // ortho: the direction in voxel coordinates
   float inv_spacing[3] = {1, 1, 1};
   float hi[3] = {};   // the box is [0, n - 1] per axis
+  // RenderOptions::piece in voxel coordinates (own may be infinite): setup_ray's rule.
+  bool piece = false;
+  float whole_lo[3] = {}, whole_hi[3] = {}, own_lo[3] = {}, own_hi[3] = {};
 };
 
 // Everything a tile kernel reads; immutable during a frame.
@@ -113,6 +116,10 @@ struct RaySetup {
 
 // Fills c.rays from c.camera, c.opts (image size), c.box_min, c.spacing and c.nx/ny/nz.
 void make_ray_frame(KernelContext& c);
+
+// RenderOptions::piece: the samples of the ray (origin o, direction d, voxel coordinates) that
+// this piece composites, as r.t0, k_full, tail and t_tail; false when there are none.
+bool piece_range(const RayFrame& f, const float o[3], const float d[3], float step, RaySetup& r);
 
 // Builds the set-up for pixel (px, py); with ctx.ess, spans cover only non-empty macrocells
 // (padded by one sample each side), so skipping can only remove exactly-zero segments.

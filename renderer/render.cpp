@@ -176,17 +176,26 @@ void ess_spans(const KernelContext& c, const double o[3], const double d[3], dou
 
 void make_ray_frame(KernelContext& c) {
   const Camera& cam = c.camera;
-  const double W = c.opts.width, H = c.opts.height, aspect = W / H, he = cam.half_extent;
-  // Camera::ray: sx = ((px + 0.5) / W * 2 - 1) * aspect * he, sy = (1 - (py + 0.5) / H * 2) * he.
-  const double sx0 = (1.0 / W - 1.0) * aspect * he, sx1 = 2.0 * aspect * he / W;
-  const double sy0 = (1.0 - 1.0 / H) * he, sy1 = -2.0 * he / H;
+  const double W = c.opts.width, H = c.opts.height, aspect = cam.aspect_for(c.opts.width, c.opts.height);
+  const double he = cam.half_extent;
+  // Camera::ray: sx = (((px + 0.5) / W * 2 - 1) * aspect + center_x) * he,
+  // sy = (1 - (py + 0.5) / H * 2 + center_y) * he.
+  const double sx0 = ((1.0 / W - 1.0) * aspect + cam.center_x) * he, sx1 = 2.0 * aspect * he / W;
+  const double sy0 = (1.0 - 1.0 / H + cam.center_y) * he, sy1 = -2.0 * he / H;
   RayFrame& f = c.rays;
   f.ortho = cam.ortho;
+  f.piece = c.opts.piece.has_value();
   const int n[3] = {c.nx, c.ny, c.nz};
   for (int a = 0; a < 3; ++a) {
     const double sp = c.spacing[a];
     f.inv_spacing[a] = float(1.0 / sp);
     f.hi[a] = float(n[a] - 1);
+    if (f.piece) {
+      const RenderOptions::Piece& p = *c.opts.piece;
+      auto vox = [&](double w) { return float((w - c.box_min[a]) / sp); };  // infinities stay
+      f.whole_lo[a] = vox(p.whole_lo[a]), f.whole_hi[a] = vox(p.whole_hi[a]);
+      f.own_lo[a] = vox(p.own_lo[a]), f.own_hi[a] = vox(p.own_hi[a]);
+    }
     if (cam.ortho) {
       f.a[a] = float((cam.position[a] + cam.right[a] * sx0 + cam.up[a] * sy0 - c.box_min[a]) / sp);
       f.b[a] = float(cam.right[a] * sx1 / sp);
@@ -199,6 +208,44 @@ void make_ray_frame(KernelContext& c) {
       f.o[a] = float((cam.position[a] - c.box_min[a]) / sp);
     }
   }
+}
+
+bool piece_range(const RayFrame& f, const float o[3], const float d[3], float step, RaySetup& r) {
+  // The same float operations as the SIMD packets' piece_range_v (kernel_impl-inl.h).
+  auto slab = [&](const float* lo, const float* hi, float& tin, float& tout) {
+    tin = 0, tout = std::numeric_limits<float>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (std::abs(d[a]) < 1e-30f) {
+        if (o[a] < lo[a] || o[a] > hi[a]) return false;
+        continue;
+      }
+      const float inv = 1.0f / d[a];
+      float t1 = (lo[a] - o[a]) * inv, t2 = (hi[a] - o[a]) * inv;
+      if (t2 < t1) std::swap(t1, t2);
+      if (tin < t1) tin = t1;
+      if (t2 < tout) tout = t2;
+    }
+    return tout > tin;
+  };
+  float g_in, g_out, o_in, o_out;
+  if (!slab(f.whole_lo, f.whole_hi, g_in, g_out) || !slab(f.own_lo, f.own_hi, o_in, o_out)) return false;
+  // The whole ray: samples g_in + k step, k = 0 .. K, then a partial segment to g_out. Segment k
+  // ends at sample k; this piece takes k in [k_lo, k_hi], those ending in [o_in, o_out).
+  const float steps = (g_out - g_in) / step;
+  const float kf = std::floor(steps);
+  float tail = steps - kf;
+  if (tail < 1e-4f) tail = 0;
+  const float k_lo = std::max(1.0f, std::ceil((o_in - g_in) / step));
+  const float k_hi = std::min(kf, std::ceil((o_out - g_in) / step) - 1.0f);
+  const bool owns_tail = tail > 0 && o_in <= g_out && g_out < o_out;
+  const int n = std::max(0, int(k_hi - k_lo) + 1);
+  if (n == 0 && !owns_tail) return false;
+  r.t0 = g_in + (k_lo - 1.0f) * step;
+  r.k_full = n;
+  r.tail = owns_tail ? tail : 0.0f;
+  r.t_tail = g_out;
+  r.nominal = float(n) + r.tail;
+  return true;
 }
 
 void setup_ray(const KernelContext& c, int px, int py, RaySetup& r) {
@@ -229,17 +276,22 @@ void setup_ray(const KernelContext& c, int px, int py, RaySetup& r) {
     if (t2 < t_out) t_out = t2;
   }
   if (!(t_out > t_in)) return;
-  r.hit = true;
   r.ox = o[0], r.oy = o[1], r.oz = o[2];
   r.dx = d[0], r.dy = d[1], r.dz = d[2];
-  r.t0 = t_in;
-  const float steps = (t_out - t_in) / c.step;
-  r.nominal = steps;
-  const float k_full = std::floor(steps);
-  r.k_full = int(k_full);
-  r.tail = steps - k_full;
-  if (r.tail < 1e-4f) r.tail = 0;
-  r.t_tail = t_out;
+  if (f.piece) {
+    if (!piece_range(f, o, d, c.step, r)) return;
+    t_in = r.t0, t_out = r.tail > 0 ? r.t_tail : r.t0 + float(r.k_full) * c.step;
+  } else {
+    r.t0 = t_in;
+    const float steps = (t_out - t_in) / c.step;
+    r.nominal = steps;
+    const float k_full = std::floor(steps);
+    r.k_full = int(k_full);
+    r.tail = steps - k_full;
+    if (r.tail < 1e-4f) r.tail = 0;
+    r.t_tail = t_out;
+  }
+  r.hit = true;
   if (!c.ess) {
     r.spans = 1;
     r.k0[0] = 0, r.k1[0] = r.k_full;
@@ -332,7 +384,22 @@ void tile_reference(const KernelContext& c, const Tile& tile, float* out, TileSt
       for (int a = 0; a < 3; ++a) ov[a] = (o[a] - c.box_min[a]) / c.spacing[a], dv[a] = d[a] / c.spacing[a];
       double t_in, t_out;
       double col[3] = {0, 0, 0}, trans = 1;
-      if (intersect_box(ov, dv, n, t_in, t_out)) {
+      bool hit = intersect_box(ov, dv, n, t_in, t_out);
+      if (hit && c.opts.piece) {  // the integral over this piece's own box only
+        const RenderOptions::Piece& pc = *c.opts.piece;
+        for (int a = 0; a < 3 && hit; ++a) {
+          const double lo = (pc.own_lo[a] - c.box_min[a]) / c.spacing[a], hi = (pc.own_hi[a] - c.box_min[a]) / c.spacing[a];
+          if (std::abs(dv[a]) < 1e-300) {
+            hit = ov[a] >= lo && ov[a] < hi;
+            continue;
+          }
+          double t1 = (lo - ov[a]) / dv[a], t2 = (hi - ov[a]) / dv[a];
+          if (t1 > t2) std::swap(t1, t2);
+          t_in = std::max(t_in, t1), t_out = std::min(t_out, t2);
+          hit = t_out > t_in;
+        }
+      }
+      if (hit) {
         double len = t_out - t_in;
         stats.nominal += len / c.step;
         long steps = std::max(1L, long(std::ceil(len / h_max)));
@@ -397,11 +464,12 @@ bool ess_coverage_plan(const KernelContext& c, Coverage& cov, int parts) {
   const Vec3 c0 = cross(r, u), c1 = cross(u, f), c2 = cross(f, r);
   const double det = dot(f, c0);
   if (!(std::abs(det) > 1e-9) || !(cam.half_extent > 0)) return false;
-  const double aspect = double(W) / double(H), he = cam.half_extent;
+  const double aspect = cam.aspect_for(W, H), he = cam.half_extent;
   cov.r_l = c0 * (1.0 / det);
   cov.r_x = c1 * (0.5 * W / (he * aspect * det));
   cov.r_y = c2 * (-0.5 * H / (he * det));
-  cov.x0 = 0.5 * W - 0.5, cov.y0 = 0.5 * H - 0.5;
+  // An off-axis camera's image centre sits at (center_x, center_y) half extents from the axis.
+  cov.x0 = 0.5 * W - 0.5 - cam.center_x * 0.5 * W / aspect, cov.y0 = 0.5 * H - 0.5 + cam.center_y * 0.5 * H;
   if (!cam.ortho)
     for (int k = 0; k < 8; ++k) {
       const int g[3] = {k & 1 ? cov.gx : 0, k & 2 ? cov.gy : 0, k & 4 ? cov.gz : 0};

@@ -53,6 +53,19 @@ struct RenderOptions {
   // Count stats.nominal_samples (0 when off). It needs every ray's box intersection, which
   // packets that ESS clears as a whole need for nothing else: off, they are not set up at all.
   bool nominal = true;
+  // One piece of a larger volume (distributed rendering, docs/paraview.md); boxes in world units
+  // of this render (the piece's own box centred on the origin). Samples sit at t_enter + k d from
+  // the ray's entry into `whole` (every piece of a ray samples the same positions), and this
+  // piece composites the segments whose far sample lies in its half-open box own [lo, hi) (the
+  // whole ray's partial last segment: its exit point). So the pieces' segments are those of the
+  // whole volume's ray, each counted once. Give own's faces on the whole box's boundary an
+  // infinite coordinate (a piece owns what leaves through them). A segment's near sample may lie
+  // up to d outside own: the piece's data must reach that far (ghost levels), else it reads
+  // samples clamped to its edge.
+  struct Piece {
+    Vec3 whole_lo, whole_hi, own_lo, own_hi;
+  };
+  std::optional<Piece> piece;
 };
 
 // Premultiplied colour and opacity (= 1 - translucency) per pixel, row 0 at the top.

@@ -42,3 +42,6 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/io.cmake OPTIONAL)
 # ui.cmake guards its GL tests itself: its render-thread test runs without the UI (TSan pass).
 include(${CMAKE_CURRENT_SOURCE_DIR}/ui.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)
+# The camera's matrix input and distributed pieces (the ParaView plugin's renderer side).
+tauview_test(camera_matrix_test SOURCES camera_matrix_test.cpp LABELS render)
+tauview_test(piece_test SOURCES piece_test.cpp LABELS render)

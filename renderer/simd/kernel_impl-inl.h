@@ -344,6 +344,47 @@ inline bool block_is_clear(const KernelContext& c, int px0, int py0) {
   return !(lo <= hi);
 }
 
+// kernel.h's piece_range(), all lanes at once with the same float operations: the slab test
+// against [lo, hi] (true where the ray meets the box).
+inline M slab_v(const F o[3], const F d[3], const float lo[3], const float hi[3], F& t_in, F& t_out) {
+  const F zero = fset(0.0f), one = fset(1.0f);
+  t_in = zero, t_out = fset(__builtin_inff());
+  M miss = zero < zero;
+  for (int a = 0; a < 3; ++a) {
+    const F lo_a = fset(lo[a]), hi_a = fset(hi[a]);
+    const M flat = vabs(d[a]) < fset(1e-30f);
+    const F inv = one / d[a];
+    const F t1 = (lo_a - o[a]) * inv, t2 = (hi_a - o[a]) * inv;
+    const M swap = t2 < t1;
+    const F l = sel(swap, t2, t1), h = sel(swap, t1, t2);
+    miss = miss | (flat & ((o[a] < lo_a) | (hi_a < o[a])));
+    const F ni = sel(t_in < l, l, t_in), no = sel(h < t_out, h, t_out);
+    t_in = sel(flat, t_in, ni), t_out = sel(flat, t_out, no);
+  }
+  return andnot(miss, t_in < t_out);
+}
+
+// The piece's samples of each lane (t0, k_full, tail, t_tail); false lanes have none.
+inline M piece_range_v(const RayFrame& f, const F o[3], const F d[3], float step_s, F& t0, F& k_full, F& tail,
+                       F& t_tail) {
+  const F zero = fset(0.0f), one = fset(1.0f), step = fset(step_s);
+  F g_in, g_out, o_in, o_out;
+  const M hit = slab_v(o, d, f.whole_lo, f.whole_hi, g_in, g_out) & slab_v(o, d, f.own_lo, f.own_hi, o_in, o_out);
+  const F steps = (g_out - g_in) / step;
+  const F kf = round_down(steps);
+  tail = steps - kf;
+  tail = sel(tail < fset(1e-4f), zero, tail);
+  const F k_lo = vmax(one, zero - round_down(zero - (o_in - g_in) / step));
+  const F k_hi = vmin(kf, (zero - round_down(zero - (o_out - g_in) / step)) - one);
+  const M owns_tail = (zero < tail) & (g_out >= o_in) & (g_out < o_out);
+  const F n = vmax(zero, (k_hi - k_lo) + one);
+  tail = sel(owns_tail, tail, zero);
+  t0 = g_in + (k_lo - one) * step;
+  k_full = n;
+  t_tail = g_out;
+  return hit & ((zero < n) | owns_tail);
+}
+
 // With ESS (empty != null) it also clips each lane to its first and last non-empty stretch (from
 // the block's coverage range, or ess_walk within it): the kernel samples straight through
 // between them (the segments in between are exactly zero, so the image is the scalar one).
@@ -382,17 +423,27 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
   unsigned inside = 0;
   for (int l = 0; l < W; ++l)
     inside |= (px0 + l % kPacketW < tile.x1 && py0 + l / kPacketW < tile.y1) ? 1u << l : 0u;
-  ps.live = bits(andnot(miss, t_in < t_out)) & inside;
+  M hit = andnot(miss, t_in < t_out);
+  F k_full, tail, steps;
+  if (f.piece) {
+    F t_tail;
+    hit = hit & piece_range_v(f, o, d, c.step, t_in, k_full, tail, t_tail);
+    t_out = t_tail;
+    steps = k_full + tail;
+  } else {
+    steps = (t_out - t_in) / fset(c.step);
+    k_full = round_down(steps);
+    // The partial last segment, dropped below 1e-4 of a step.
+    tail = steps - k_full;
+    tail = sel(tail < fset(1e-4f), zero, tail);
+  }
+  ps.live = bits(hit) & inside;
   const M live = from_bits(ps.live);
   fstore(ps.ox, o[0]), fstore(ps.oy, o[1]), fstore(ps.oz, o[2]);
   fstore(ps.dx, d[0]), fstore(ps.dy, d[1]), fstore(ps.dz, d[2]);
   fstore(ps.t0, t_in), fstore(ps.t_tail, t_out);
-  const F steps = (t_out - t_in) / fset(c.step);
-  const F k_full = round_down(steps);
   fstore(ps.nominal, sel(live, steps, zero));
-  // The partial last segment, dropped below 1e-4 of a step.
-  const F tail = steps - k_full;
-  fstore(ps.tail, sel(tail < fset(1e-4f), zero, tail));
+  fstore(ps.tail, tail);
   const I kfull = sel(live, trunc_i(k_full), iset(0));
   istore(ps.k_full, kfull);
   istore(ps.k0, iset(0));
