@@ -19,3 +19,6 @@ set_tests_properties(io_cli_test PROPERTIES LABELS "unit")
 tauview_test(io_fuzz_regress_test SOURCES io_fuzz_regress_test.cpp fuzz/fuzz_targets.cpp LABELS unit
   LIBS ZLIB::ZLIB)
 target_compile_definitions(io_fuzz_regress_test PRIVATE TAUVIEW_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+
+# ITK reads never touch the process's stderr (another thread's output during a read arrives).
+tauview_test(io_stderr_test SOURCES io_stderr_test.cpp LABELS unit threads LIBS ZLIB::ZLIB)

@@ -17,7 +17,7 @@ target_link_libraries(tauview_io PUBLIC tauview_renderer PRIVATE ZLIB::ZLIB tauv
 option(TAUVIEW_WITH_ITK "Read NRRD, MetaImage, NIfTI, VTK and DICOM through ITK when it is installed" ON)
 set(TAUVIEW_HAVE_ITK 0)
 if(TAUVIEW_WITH_ITK)
-  find_package(ITK 5 QUIET COMPONENTS ITKIOImageBase ITKIONRRD ITKIOMeta ITKIONIFTI ITKIOVTK ITKIOGDCM)
+  find_package(ITK 5 QUIET COMPONENTS ITKIOImageBase ITKIONRRD ITKIOMeta ITKIONIFTI ITKIOVTK ITKIOGDCM ITKGDCM ITKNIFTI)
   if(ITK_FOUND)
     set(TAUVIEW_HAVE_ITK 1)
   else()

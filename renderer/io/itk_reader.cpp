@@ -9,9 +9,6 @@
 
 #if TAUVIEW_HAVE_ITK
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -19,16 +16,21 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <mutex>
+#include <sstream>
 #include <vector>
 
+#include <gdcmTrace.h>
 #include <itkGDCMImageIO.h>
 #include <itkGDCMSeriesFileNames.h>
 #include <itkMetaDataObject.h>
 #include <itkMetaImageIO.h>
 #include <itkNiftiImageIO.h>
 #include <itkNrrdImageIO.h>
+#include <itkOutputWindow.h>
+#include <nifti1_io.h>
 #include <itkVTKImageIO.h>
 
 namespace tauview {
@@ -41,37 +43,50 @@ namespace fs = std::filesystem;
 
 // [SECTION] Quiet ITK
 
-// MetaIO, teem, niftilib and GDCM print their own diagnostics on stderr; our contract is one
-// line. stderr is pointed at /dev/null while ITK runs (one loader at a time).
+// ITK and the libraries under it print their own diagnostics; our contract is one line, and
+// fd 2 belongs to the whole process (the viewer's other threads report there), so nothing here
+// redirects it. Each library's own switch instead:
+//  - ITK (itkWarningMacro, itk::OutputWindow): a silent output window and warnings off;
+//  - GDCM: gdcm::Trace's debug, warning and error output off;
+//  - niftilib: debug level 0 (its messages are fprintf(stderr) guarded by that level);
+//  - MetaIO writes to std::cerr, which no other tauview code uses: while ITK reads, std::cerr's
+//    buffer is a string that is dropped (CaptureCerr; reads are serialised by g_itk_mutex);
+//  - teem (NrrdIO) collects its errors in biff, which ITK turns into the exception we report.
 std::mutex g_itk_mutex;
 
-class QuietStderr {
+class SilentOutputWindow : public itk::OutputWindow {
  public:
-  QuietStderr() {
-    std::fflush(stderr);
-    saved_ = dup(2);
-    int null = open("/dev/null", O_WRONLY);
-    if (saved_ >= 0 && null >= 0) dup2(null, 2);
-    if (null >= 0) close(null);
-  }
-  ~QuietStderr() {
-    std::fflush(stderr);
-    if (saved_ >= 0) {
-      dup2(saved_, 2);
-      close(saved_);
-    }
-  }
-  QuietStderr(const QuietStderr&) = delete;
-  QuietStderr& operator=(const QuietStderr&) = delete;
+  using Self = SilentOutputWindow;
+  using Superclass = itk::OutputWindow;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  void DisplayText(const char*) override {}
+
+ protected:
+  SilentOutputWindow() = default;
+};
+
+class CaptureCerr {
+ public:
+  CaptureCerr() : saved_(std::cerr.rdbuf(text_.rdbuf())) {}
+  ~CaptureCerr() { std::cerr.rdbuf(saved_); }
+  CaptureCerr(const CaptureCerr&) = delete;
+  CaptureCerr& operator=(const CaptureCerr&) = delete;
 
  private:
-  int saved_ = -1;
+  std::ostringstream text_;
+  std::streambuf* saved_;
 };
 
 void quiet_once() {
   static std::once_flag once;
   std::call_once(once, [] {
+    itk::OutputWindow::SetInstance(SilentOutputWindow::New());
     itk::Object::GlobalWarningDisplayOff();
+    gdcm::Trace::DebugOff();
+    gdcm::Trace::WarningOff();
+    gdcm::Trace::ErrorOff();
+    nifti_set_debug_level(0);
   });
 }
 
@@ -197,7 +212,6 @@ Volume read_file(const std::string& path, VolumeKind kind, const Progress& progr
   auto io = make_io(kind);
   Header h;
   {
-    QuietStderr quiet;
     // CanReadFile looks at the extension too: ask it only when the extension names the format
     // (files recognised by content go straight to ReadImageInformation).
     if (kind == detect_volume_kind(path, true) && !io->CanReadFile(path.c_str()))
@@ -236,8 +250,7 @@ Volume read_file(const std::string& path, VolumeKind kind, const Progress& progr
       region.SetIndex(2, z0);
       region.SetSize(2, size_t(std::min(slab, nz - z0)));
       {
-        QuietStderr quiet;
-        try {
+            try {
           io->SetIORegion(region);
           io->Read(out + uint64_t(z0) * slice);
         } catch (const itk::ExceptionObject& e) {
@@ -247,7 +260,6 @@ Volume read_file(const std::string& path, VolumeKind kind, const Progress& progr
       if (progress) progress(double(std::min(z0 + slab, nz)) / double(nz));
     }
   } else {
-    QuietStderr quiet;
     try {
       read_region(*io, h, buffer.data());
     } catch (const itk::ExceptionObject& e) {
@@ -297,7 +309,6 @@ Volume read_dicom(const std::string& path, const Progress& progress, VolumeMeta&
   std::vector<std::string> files;
   size_t series_count = 0;
   {
-    QuietStderr quiet;
     try {
       auto names = itk::GDCMSeriesFileNames::New();
       names->SetUseSeriesDetails(true);
@@ -332,8 +343,7 @@ Volume read_dicom(const std::string& path, const Progress& progress, VolumeMeta&
   for (const std::string& f : files) {
     Slice s{itk::GDCMImageIO::New(), {}};
     {
-      QuietStderr quiet;
-      s.io->SetFileName(f);
+        s.io->SetFileName(f);
       try {
         s.io->ReadImageInformation();
       } catch (const itk::ExceptionObject& e) {
@@ -386,8 +396,7 @@ Volume read_dicom(const std::string& path, const Progress& progress, VolumeMeta&
   auto* out = reinterpret_cast<unsigned char*>(buffer.data());
   for (size_t i = 0; i < slices.size(); ++i) {
     {
-      QuietStderr quiet;
-      try {
+        try {
         read_region(*slices[i].io, slices[i].h, out + i * slice_bytes);
       } catch (const itk::ExceptionObject& e) {
         throw Error(files[i] + ": " + one_line(e.GetDescription(), files[i]));
@@ -406,6 +415,7 @@ Volume read_dicom(const std::string& path, const Progress& progress, VolumeMeta&
 Volume read_itk(const std::string& path, VolumeKind kind, const Progress& progress, VolumeMeta& meta) {
   std::lock_guard<std::mutex> lock(g_itk_mutex);
   quiet_once();
+  CaptureCerr quiet;
   meta.format = volume_kind_name(kind);
   if (kind == VolumeKind::dicom) return read_dicom(path, progress, meta);
   return read_file(path, kind, progress, meta);
