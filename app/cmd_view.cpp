@@ -20,6 +20,7 @@ std::vector<cli::OptionSpec> view_spec() {
                        {"save-render", true, "with --screenshot: also save the rendered image as PNG"},
                        {"ini", true, "layout file (default $XDG_CONFIG_HOME/tauview/imgui.ini)"},
                        {"no-ini", false, "neither read nor write a layout file"},
+                       {"frame-log", true, "write one CSV row per displayed frame to FILE (docs/viewer.md)"},
                        {"help", false, "show this help"}},
                       cli::volume_options(), cli::scene_options(), cli::camera_options(), cli::engine_options()});
 }
@@ -73,6 +74,7 @@ int cmd_view(const std::vector<std::string>& argv) {
   if (a.has("frames") && !cfg.screenshot) throw Error("--frames needs --screenshot");
   if (auto v = a.get("ini")) cfg.ini_path = *v;
   cfg.no_ini = a.has("no-ini");
+  if (auto v = a.get("frame-log")) cfg.frame_log = *v;
   return ui::run_viewer(cfg);
 }
 

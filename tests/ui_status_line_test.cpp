@@ -1,5 +1,5 @@
 // The viewer's status line for given figures: every field in its place (ms per frame, fps from
-// it, the UI's fps, samples in human units, image size, method, ISA, table size and the rebuild
+// it, the UI's fps and its cost per frame, samples in human units, image size, method, ISA, voxel layout, table size and the rebuild
 // times in microseconds).
 #include <gtest/gtest.h>
 
@@ -12,6 +12,8 @@ TEST(StatusLine, FormatsEveryFigure) {
   StatusFigures f;
   f.ms = 12.5;
   f.ui_fps = 59.6;
+  f.ui_ms = 4.25;
+  f.layout = Layout::redundant;
   f.samples = 1234567;
   f.width = 640, f.height = 480;
   f.method = Method::preint_exact;
@@ -19,8 +21,8 @@ TEST(StatusLine, FormatsEveryFigure) {
   f.table_size = 1024;
   f.bake_us = 35.4, f.ess_us = 120.6;
   EXPECT_EQ(format_status_line(f),
-            "12.5 ms/frame  |  80 fps (UI 60)  |  1.23 M samples  |  640 x 480  |  "
-            "preint-exact  |  avx2  |  table 1024: 35 us + ESS 121 us");
+            "12.5 ms/frame  |  80 fps (UI 60 fps, 4.2 ms)  |  1.23 M samples  |  640 x 480  |  "
+            "preint-exact  |  avx2  |  redundant  |  table 1024: 35 us + ESS 121 us");
 }
 
 TEST(StatusLine, ZeroMsGivesZeroFpsNotInfinity) {
@@ -30,8 +32,8 @@ TEST(StatusLine, ZeroMsGivesZeroFpsNotInfinity) {
   f.method = Method::standard;
   f.isa = Isa::scalar;
   EXPECT_EQ(format_status_line(f),
-            "0.0 ms/frame  |  0 fps (UI 0)  |  999 samples  |  8 x 16  |  standard  |  scalar  |  "
-            "table 256: 0 us + ESS 0 us");
+            "0.0 ms/frame  |  0 fps (UI 0 fps, 0.0 ms)  |  999 samples  |  8 x 16  |  standard  |  scalar  |  "
+            "plain  |  table 256: 0 us + ESS 0 us");
 }
 
 TEST(StatusLine, HumanCounts) {

@@ -8,6 +8,8 @@
 #include <functional>
 #include <thread>
 
+#include "error.h"
+#include "frame_log.h"
 #include "viewer_controller.h"
 
 using namespace tauview;
@@ -84,7 +86,8 @@ TEST(ViewerController, TfEditsReachTheImageAndUndoRestoresIt) {
   const std::vector<float> before = pixels(c);
   const DataWindow w = c.tf().window();
   ASSERT_GE(c.tf().add_point(Channel::opacity, w.lo + 0.3 * (w.hi - w.lo), 0.9), 0);
-  EXPECT_TRUE(c.needs_redraw());  // the edit is not rendered yet
+  c.update();
+  EXPECT_TRUE(c.needs_redraw());  // the request just sent: the corner says "rendering"
   ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
   EXPECT_NE(pixels(c), before);
   ASSERT_TRUE(c.tf().undo());
@@ -210,4 +213,70 @@ TEST(ViewerController, ScriptedScreenshotFailsOnABadScene) {
   c.start();
   ASSERT_TRUE(pump(c, [&] { return c.screenshot_step() == ViewerController::ScriptStep::failed; }));
   EXPECT_EQ(c.exit_code(), 1);
+}
+
+TEST(FrameLog, RowsHaveTheDocumentedColumns) {
+  EXPECT_STREQ(kFrameLogHeader, "t_ms,input_t_ms,render_ms,scale,step,pass,cancelled");
+  FrameLogRow r;
+  r.t_ms = 1234.5678, r.render_ms = 12.25, r.scale = 0.5, r.step = 0.5, r.pass = "interactive", r.cancelled = 3;
+  EXPECT_EQ(format_frame_log_row(r), "1234.568,,12.250,0.5,0.5,interactive,3");
+  r.input_t_ms = 1200.0;
+  EXPECT_EQ(format_frame_log_row(r), "1234.568,1200.000,12.250,0.5,0.5,interactive,3");
+}
+
+TEST(FrameLog, AnUnwritableFileIsAnErrorNamingIt) {
+  ViewerConfig cfg = small_config();
+  cfg.frame_log = "/nonexistent/dir/frames.csv";
+  try {
+    ViewerController c(cfg);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/frames.csv"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FrameLog, TheControllerLogsOneRowPerNewFrameWithItsInputAndPass) {
+  ViewerConfig cfg = small_config();
+  const std::string path = temp_path("frames.csv");
+  cfg.frame_log = path;
+  {
+    ViewerController c(cfg);
+    open(c);
+    c.frame_displayed();  // the first frame: no input yet
+    c.frame_displayed();  // the same frame again: no row
+    const double before_drag = c.ms_since_start();
+    c.rotate(0, 0, 0.2, 0);
+    ASSERT_TRUE(pump(c, [&] { return c.shown().frame->width == 24; }));
+    c.frame_displayed();  // the preview
+    c.end_drag();
+    ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+    c.frame_displayed();  // the full frame after release
+    EXPECT_GT(c.ms_since_start(), before_drag);
+  }
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  ASSERT_TRUE(f);
+  std::vector<std::string> lines;
+  char buf[256];
+  while (std::fgets(buf, sizeof buf, f)) lines.emplace_back(buf);
+  std::fclose(f);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], std::string(kFrameLogHeader) + "\n");
+  auto field = [&](int line, int col) {
+    std::string s = lines[size_t(line)];
+    for (int i = 0; i < col; ++i) s = s.substr(s.find(',') + 1);
+    return s.substr(0, s.find_first_of(",\n"));
+  };
+  EXPECT_EQ(field(1, 1), "");  // no input before the first frame
+  EXPECT_EQ(field(1, 3), "1");
+  EXPECT_EQ(field(1, 4), "1");  // --step 1
+  EXPECT_EQ(field(1, 5), "final");
+  EXPECT_NE(field(2, 1), "");
+  EXPECT_EQ(field(2, 3), "0.5");
+  EXPECT_EQ(field(2, 5), "interactive");
+  EXPECT_EQ(field(3, 3), "1");
+  EXPECT_EQ(field(3, 5), "final");
+  // Display times increase; an input time is never after its frame's display.
+  EXPECT_LT(std::stod(field(1, 0)), std::stod(field(2, 0)));
+  EXPECT_LE(std::stod(field(2, 1)), std::stod(field(2, 0)));
+  std::filesystem::remove(path);
 }

@@ -5,6 +5,7 @@
 # viewer's state and controller (no GL)
 add_library(tauview_viewer_model STATIC
   arcball.cpp
+  frame_log.cpp
   render_settings.cpp
   render_thread.cpp
   scene_builder.cpp

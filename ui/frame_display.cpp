@@ -69,9 +69,10 @@ void FrameDisplay::resize(int w, int h) {
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   gl::BindTexture(GL_TEXTURE_2D, target_);
   gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  // Linear: a half-resolution frame (while dragging) is magnified smoothly by ImGui::Image.
+  // Linear: a reduced frame (while dragging) is magnified smoothly by ImGui::Image.
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  smooth_ = true;
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   GLint prev_fbo = 0;
@@ -80,6 +81,18 @@ void FrameDisplay::resize(int w, int h) {
   gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target_, 0);
   gl::BindFramebuffer(GL_FRAMEBUFFER, GLuint(prev_fbo));
   width_ = w, height_ = h;
+}
+
+void FrameDisplay::set_smooth(bool smooth) {
+  if (!target_ || smooth == smooth_) return;
+  GLint prev_tex = 0;
+  gl::GetIntegerv(GL_TEXTURE_BINDING_2D, &prev_tex);
+  gl::BindTexture(GL_TEXTURE_2D, target_);
+  const GLint f = smooth ? GL_LINEAR : GL_NEAREST;
+  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, f);
+  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, f);
+  gl::BindTexture(GL_TEXTURE_2D, GLuint(prev_tex));
+  smooth_ = smooth;
 }
 
 void FrameDisplay::show(const Frame& frame, std::array<float, 3> bg) {

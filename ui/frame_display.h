@@ -27,6 +27,8 @@ class FrameDisplay {
   void show(const Frame& frame, std::array<float, 3> background);
   // The composited image (GL_RGBA8, width() x height(), row 0 = frame row 0).
   GLuint texture() const { return target_; }
+  // How texture() is sampled when drawn: bilinear (a reduced frame magnified) or nearest.
+  void set_smooth(bool smooth);
   int width() const { return width_; }
   int height() const { return height_; }
   // Reads the composited image back as RGBA8, row 0 = frame row 0.
@@ -38,6 +40,7 @@ class FrameDisplay {
   GLuint program_ = 0, vao_ = 0, source_ = 0, target_ = 0, fbo_ = 0;
   GLint loc_frame_ = -1, loc_background_ = -1;
   int width_ = 0, height_ = 0;
+  bool smooth_ = true;
 };
 
 }  // namespace tauview::ui

@@ -12,16 +12,19 @@ namespace tauview::ui {
 struct StatusFigures {
   double ms = 0;      // render time of the frame on screen
   double ui_fps = 0;  // frames the UI draws per second
+  double ui_ms = 0;   // what one UI frame costs (ImGui, the display upload, GL draw and swap)
   uint64_t samples = 0;
   int width = 0, height = 0;
   Method method = Method::preint;
   Isa isa = Isa::scalar;
   int table_size = 256;
   double bake_us = 0, ess_us = 0;  // the table rebuild and the ESS classification
+  Layout layout = Layout::plain;   // the voxel layout the frame was rendered from
 };
 
-// "12.5 ms/frame  |  80 fps (UI 60)  |  1.23 M samples  |  640 x 480  |  preint  |  avx2  |
-// table 256: 35 us + ESS 120 us" (on one line). fps is 1000 / ms (0 when ms is 0).
+// "12.5 ms/frame  |  80 fps (UI 60 fps, 4.2 ms)  |  1.23 M samples  |  640 x 480  |  preint  |
+// avx2  |  redundant  |  table 256: 35 us + ESS 120 us" (on one line). fps is 1000 / ms (0 when
+// ms is 0).
 std::string format_status_line(const StatusFigures& f);
 
 // 1234 -> "1.2 k", 1.5e6 -> "1.50 M", 2e9 -> "2.00 G"; below 1000 the integer.

@@ -86,6 +86,7 @@ class ViewerWindow {
   // The UI's frame rate for the status line.
   Clock::time_point fps_t0_ = Clock::now();
   int fps_frames_ = 0;
+  double ui_seconds_ = 0;
   int activity_frames_ = 3;  // keep drawing a few frames after any input (ImGui settles)
   bool input_seen_ = false;
 };
@@ -98,6 +99,11 @@ void ViewerWindow::open_window() {
   if ((!display || !*display) && (!wayland || !*wayland))
     throw Error("cannot open a window: the DISPLAY environment variable is not set (no X server); use "
                 "'tauview render' for headless images");
+  // Mesa's llvmpipe (no GPU) rasterises on a thread per core by default, competing with the
+  // renderer's workers for the same cores: on 2 cores under load a UI frame took 2x the CPU
+  // and 2.5x the wall time that way (measured, docs/viewer.md). Rasterise on the UI thread
+  // unless the user says otherwise.
+  setenv("LP_NUM_THREADS", "0", 0);
   glfwSetErrorCallback(glfw_error);
   if (!glfwInit())
     throw Error("cannot open a window: " + glfw_error_text + " (DISPLAY=" + (display ? display : "") +
@@ -260,6 +266,7 @@ void ViewerWindow::save_window_png(const std::string& path) {
 // [SECTION] Frame loop (layout, display, screenshots, idle throttling)
 
 void ViewerWindow::frame() {
+  const Clock::time_point t0 = Clock::now();
   ViewerController& c = controller_;
   c.poll();
   if (c.quit_requested()) glfwSetWindowShouldClose(window_, GLFW_TRUE);
@@ -282,7 +289,8 @@ void ViewerWindow::frame() {
   const float body_h = std::max(1.0f, vp->Size.y - menu_h - status_h);
   const float view_w = std::max(1.0f, vp->Size.x - layout_.panel_width - split_w);
   const ImTextureID texture = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(display_->texture()));
-  draw_view(c, panels_, ImVec2(vp->Pos.x, vp->Pos.y + menu_h), ImVec2(view_w, body_h), texture);
+  draw_view(c, panels_, ImVec2(vp->Pos.x, vp->Pos.y + menu_h), ImVec2(view_w, body_h), texture,
+            [](const ImDrawList*, const ImDrawCmd*) { gl::Disable(GL_BLEND); });
 
   // Splitter.
   ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + view_w, vp->Pos.y + menu_h));
@@ -307,7 +315,12 @@ void ViewerWindow::frame() {
 
   // The edit of this frame becomes the next snapshot and request; a new frame is uploaded.
   c.update();
-  if (c.take_display_change()) display_->show(*c.shown().frame, c.background());
+  if (c.take_display_change()) {
+    display_->show(*c.shown().frame, c.background());
+    // One texel per pixel needs no filtering (llvmpipe's cheapest path); a reduced frame is
+    // magnified smoothly.
+    display_->set_smooth(c.shown().frame->width != c.view_width() || c.shown().frame->height != c.view_height());
+  }
 
   ImGui::Render();
   int fbw = 0, fbh = 0;
@@ -332,23 +345,31 @@ void ViewerWindow::frame() {
     c.finish_screenshot(double(panels_.ui_scale));
   }
   glfwSwapBuffers(window_);
+  c.frame_displayed();
 
+  // The UI's own figures for the status line, over half a second: frames drawn, and the wall
+  // time of one (under llvmpipe the GL draw and swap run on the same two cores as the renderer).
   ++fps_frames_;
-  if (double dt = seconds_since(fps_t0_); dt >= 0.5)
-    panels_.ui_fps = fps_frames_ / dt, fps_frames_ = 0, fps_t0_ = Clock::now();
+  ui_seconds_ += seconds_since(t0);
+  if (double dt = seconds_since(fps_t0_); dt >= 0.5) {
+    panels_.ui_fps = fps_frames_ / dt, panels_.ui_ms = 1000 * ui_seconds_ / fps_frames_;
+    fps_frames_ = 0, ui_seconds_ = 0, fps_t0_ = Clock::now();
+  }
 }
 
 void ViewerWindow::wait_for_events() {
-  // No vsync under Xvfb or some drivers: cap the UI at ~60 fps ourselves, and sleep in
-  // glfwWaitEventsTimeout when nothing changes (the render thread posts an event per frame).
+  // Without a GPU every UI frame (ImGui, llvmpipe's rasteriser, the swap) takes the cores the
+  // renderer needs: draw only when something changed. Input wakes the loop, and so does the
+  // render thread when it publishes a frame (glfwPostEmptyEvent), so a frame in flight needs no
+  // polling. No vsync under Xvfb or some drivers: at most ~60 UI frames per second.
   static Clock::time_point last = Clock::now();
   const double min_period = 1.0 / 60;
-  const bool busy = controller_.needs_redraw() || cfg_.screenshot || ImGui::IsAnyItemActive() || activity_frames_ > 0;
   if (double spent = seconds_since(last); spent < min_period)
     std::this_thread::sleep_for(std::chrono::duration<double>(min_period - spent));
+  const bool redraw = controller_.needs_redraw() || cfg_.screenshot || activity_frames_ > 0;
   input_seen_ = false;
-  if (busy) glfwPollEvents();
-  else glfwWaitEventsTimeout(1.0);
+  if (redraw) glfwPollEvents();
+  else glfwWaitEventsTimeout(controller_.next_wake_seconds(ImGui::GetIO().WantTextInput));
   if (input_seen_) activity_frames_ = 3;  // hover, popups and animations settle over a few frames
   else if (activity_frames_ > 0) --activity_frames_;
   last = Clock::now();

@@ -1,6 +1,7 @@
 // [SECTION] Volume and load state
 // [SECTION] Edits: presets, camera, pointer input
 // [SECTION] Snapshot and requests
+// [SECTION] Frame log
 // [SECTION] Files: sessions, TFs, renders
 // [SECTION] Dialogs, messages, scripted screenshots
 #include "viewer_controller.h"
@@ -41,6 +42,7 @@ ViewerController::ViewerController(const ViewerConfig& cfg, std::function<void()
   dialogs_.session_path.set("session.json");
   dialogs_.render_path.set("render.png");
   dialogs_.window_path.set("window.png");
+  if (cfg_.frame_log) frame_log_.open(*cfg_.frame_log);
 }
 
 // The render thread reads only its requests' snapshots, but it calls `wake`, which may reach
@@ -137,23 +139,25 @@ void ViewerController::apply_preset(int index) {
   apply_tf_preset(tf_, index, volume_->default_tf);
 }
 
-void ViewerController::reset_view() { arcball_.reset(), request_dirty_ = true; }
+void ViewerController::reset_view() { arcball_.reset(), request_dirty_ = true, note_input(); }
 
-void ViewerController::toggle_ortho() { arcball_.ortho = !arcball_.ortho, request_dirty_ = true; }
+void ViewerController::toggle_ortho() { arcball_.ortho = !arcball_.ortho, request_dirty_ = true, note_input(); }
 
 void ViewerController::set_view_size(int w, int h) { view_px_w_ = w, view_px_h_ = h; }
 
 void ViewerController::rotate(double x0, double y0, double x1, double y1) {
   arcball_.drag(x0, y0, x1, y1);
   dragging_view_ = true, last_drag_move_ = Clock::now(), request_dirty_ = true;
+  note_input();
 }
 
 void ViewerController::pan(double dx, double dy) {
   arcball_.pan(dx, dy);
   dragging_view_ = true, last_drag_move_ = Clock::now(), request_dirty_ = true;
+  note_input();
 }
 
-void ViewerController::zoom(double wheel_steps) { arcball_.zoom_by(wheel_steps), request_dirty_ = true; }
+void ViewerController::zoom(double wheel_steps) { arcball_.zoom_by(wheel_steps), request_dirty_ = true, note_input(); }
 
 void ViewerController::end_drag() {
   if (dragging_view_) dragging_view_ = false, request_dirty_ = true;  // refine at full size
@@ -169,6 +173,7 @@ void ViewerController::rebuild_scene() {
                               scene_params_.threshold != scene_built_params_.threshold ||
                               scene_params_.table_size != scene_built_params_.table_size;
   if (!scene_dirty_ && !params_changed && scene_tf_revision_ == tf_.revision()) return;
+  if (!scene_dirty_) note_input();  // an edit (a new volume is not one)
   try {
     scene_ = build_scene(volume_->volume, tf_.to_tf(), scene_params_);
     scene_error_.clear();
@@ -193,15 +198,21 @@ void ViewerController::submit_if_needed() {
   submitted_w_ = size.width, submitted_h_ = size.height;
   submitted_reduced_ = size.reduced;
   request_dirty_ = false;
+  Submission& sub = submissions_[next_submission_++ % submissions_.size()];
+  sub.tag = submitted_tag_, sub.input_ms = last_input_ms_;
+  sub.scale = double(size.width) / view_px_w_, sub.step = scene_built_params_.step;
+  sub.pass = size.reduced ? "interactive" : "final";
 }
 
 void ViewerController::update() {
   rebuild_scene();
+  const uint64_t before = submitted_tag_;
   submit_if_needed();
+  sent_this_frame_ = submitted_tag_ != before;
   if (!renderer_) return;
   PublishedFrame p = renderer_->latest();
   if (p.serial != shown_serial_ || !shown_.frame) {
-    if (p.frame && (p.frame != shown_.frame || shown_serial_ == 0)) display_dirty_ = true;
+    if (p.frame && (p.frame != shown_.frame || shown_serial_ == 0)) display_dirty_ = true, frame_to_log_ = true;
     shown_ = std::move(p);
     shown_serial_ = shown_.serial;
   }
@@ -214,9 +225,40 @@ bool ViewerController::frame_complete() const {
          !render_busy() && !request_dirty_;
 }
 
-bool ViewerController::needs_redraw() const {
-  return render_busy() || loader_.loading() || dragging_view_ || request_dirty_ || submitted_reduced_ ||
-         display_dirty_;
+bool ViewerController::needs_redraw() const { return request_dirty_ || display_dirty_ || sent_this_frame_; }
+
+double ViewerController::next_wake_seconds(bool text_input) const {
+  double t = 10;
+  if (loader_.loading()) t = std::min(t, 0.1);
+  if (dragging_view_ && submitted_reduced_) t = std::min(t, std::max(0.01, kDragRestSeconds - seconds_since(last_drag_move_)));
+  if (!status_message_.empty()) {
+    const double left = 4 - seconds_since(status_message_t_);
+    if (left > 0) t = std::min(t, left + 0.01);
+  }
+  if (text_input) t = std::min(t, 0.5);
+  return t;
+}
+
+// [SECTION] Frame log
+
+double ViewerController::ms_since_start() const {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start_).count();
+}
+
+void ViewerController::frame_displayed() {
+  if (!std::exchange(frame_to_log_, false) || !frame_log_.is_open() || !shown_.frame) return;
+  FrameLogRow row;
+  row.t_ms = ms_since_start();
+  row.render_ms = shown_.stats.ms;
+  for (const Submission& s : submissions_)
+    if (s.tag == shown_.tag && s.tag != 0) {
+      row.input_t_ms = s.input_ms, row.scale = s.scale, row.step = s.step, row.pass = s.pass;
+      break;
+    }
+  const uint64_t cancelled = renderer_ ? renderer_->cancelled_count() : logged_cancelled_;
+  row.cancelled = cancelled - logged_cancelled_;
+  logged_cancelled_ = cancelled;
+  frame_log_.write(row);
 }
 
 // [SECTION] Files: sessions, TFs, renders

@@ -20,6 +20,7 @@
 
 #include "arcball.h"
 #include "camera.h"
+#include "frame_log.h"
 #include "io/session.h"
 #include "io/volume_io.h"
 #include "render.h"
@@ -53,6 +54,8 @@ struct ViewerConfig {
   std::optional<std::string> render_screenshot;
   std::optional<std::string> ini_path;  // default: $XDG_CONFIG_HOME/tauview/imgui.ini
   bool no_ini = false;
+  // One CSV row per displayed frame (frame_log.h).
+  std::optional<std::string> frame_log;
 };
 
 // A text field backed by a fixed buffer (ImGui 1.86 has no std::string InputText).
@@ -81,6 +84,7 @@ class ViewerController {
   using Clock = std::chrono::steady_clock;
 
   // wake runs on the render thread after each published frame (the shell wakes its event loop).
+  // Throws Error when the --frame-log file cannot be created.
   explicit ViewerController(const ViewerConfig& cfg, std::function<void()> wake = {});
   ~ViewerController();
   ViewerController(const ViewerController&) = delete;
@@ -150,13 +154,24 @@ class ViewerController {
   bool frame_complete() const;
   // A half-resolution preview is what was last asked for (the corner says so).
   bool preview() const { return submitted_reduced_; }
-  // Anything that needs the UI to keep drawing (rendering, loading, a drag, unsent edits).
+  // Something the next UI frame must draw or send now: an edit not yet submitted, a new frame
+  // to show, a request just sent (the corner says so). A frame in flight alone is not: its
+  // publication wakes the shell.
   bool needs_redraw() const;
+  // How long the shell may sleep without input: until the loading bar moves, a resting drag
+  // turns full size, the status message expires, or a text cursor blinks; else 10 s.
+  double next_wake_seconds(bool text_input) const;
   // Blocks until the render thread is idle (tests); false on timeout.
   bool wait_render_idle(double timeout_s) const { return !renderer_ || renderer_->wait_idle(timeout_s); }
   // Stops the render thread (and its wake calls) before the shell closes the window; nothing
   // renders after it.
   void shutdown() { renderer_.reset(); }
+
+  // [SECTION] Frame log
+  // After the shell has put the UI frame on screen: a --frame-log row if it shows a new frame.
+  void frame_displayed();
+  // Milliseconds since the viewer started (the frame log's clock).
+  double ms_since_start() const;
 
   // [SECTION] Files: sessions, TFs, renders
   void load_session_file(const std::string& path);
@@ -194,6 +209,8 @@ class ViewerController {
   void apply_session(const Session& s);
   void rebuild_scene();
   void submit_if_needed();
+  // Something the image depends on changed by the user's hand (the frame log's input time).
+  void note_input() { last_input_ms_ = ms_since_start(); }
 
   ViewerConfig cfg_;
   VolumeLoader loader_;
@@ -227,6 +244,7 @@ class ViewerController {
   uint64_t shown_serial_ = 0;
   PublishedFrame shown_;
   bool display_dirty_ = false;
+  bool sent_this_frame_ = false;  // the UI frame that sends a request is drawn once more
   int view_px_w_ = 0, view_px_h_ = 0;
   bool dragging_view_ = false;
   Clock::time_point last_drag_move_ = Clock::now();
@@ -236,6 +254,20 @@ class ViewerController {
   Clock::time_point status_message_t_ = Clock::now();
   std::string window_shot_path_;
   bool quit_ = false;
+
+  // What each recent request was, for the frame log row of the frame that answers it.
+  struct Submission {
+    uint64_t tag = 0;
+    std::optional<double> input_ms;
+    double scale = 1, step = 0;
+    const char* pass = "final";
+  };
+  std::array<Submission, 16> submissions_{};
+  size_t next_submission_ = 0;
+  std::optional<double> last_input_ms_;
+  bool frame_to_log_ = false;
+  uint64_t logged_cancelled_ = 0;
+  FrameLog frame_log_;
 
   int complete_frames_ = 0;
   Clock::time_point start_ = Clock::now();

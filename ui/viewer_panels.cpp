@@ -200,16 +200,18 @@ void draw_side_panel(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size
 
 // [SECTION] View area (image, mouse)
 
-void draw_view(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size, ImTextureID texture) {
+void draw_view(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size, ImTextureID texture,
+               ImDrawCallback opaque_begin) {
   ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(pos);
   ImGui::SetNextWindowSize(size);
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-  ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(c.background()[0], c.background()[1], c.background()[2], 1));
+  // No window background: the shell clears to the background colour, and under llvmpipe every
+  // blended full-view fill costs milliseconds of the cores the renderer uses.
   ImGui::Begin("##view", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
-                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse);
-  ImGui::PopStyleColor();
+                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse |
+                   ImGuiWindowFlags_NoBackground);
   ImGui::PopStyleVar();
   c.set_view_size(int(size.x * io.DisplayFramebufferScale.x), int(size.y * io.DisplayFramebufferScale.y));
   ImVec2 p0 = ImGui::GetCursorScreenPos();
@@ -217,7 +219,12 @@ void draw_view(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size, ImTe
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                              ImGuiButtonFlags_MouseButtonMiddle);
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  if (texture && c.shown().frame) dl->AddImage(texture, p0, ImVec2(p0.x + size.x, p0.y + size.y));
+  if (texture && c.shown().frame) {
+    // The composited image is opaque: drawn without blending (opaque_begin), then ImGui's state back.
+    if (opaque_begin) dl->AddCallback(opaque_begin, nullptr);
+    dl->AddImage(texture, p0, ImVec2(p0.x + size.x, p0.y + size.y));
+    if (opaque_begin) dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+  }
 
   // Mouse: arcball on the left button, pan on right/middle, wheel zoom. Normalised by the
   // shorter side (arcball) or the height (pan, in view heights).
@@ -271,7 +278,8 @@ void draw_status(ViewerController& c, const PanelState& p, ImVec2 pos, ImVec2 si
   if (c.shown().frame) {
     const RenderStats& st = c.shown().stats;
     StatusFigures f;
-    f.ms = st.ms, f.ui_fps = p.ui_fps, f.samples = st.samples;
+    f.ms = st.ms, f.ui_fps = p.ui_fps, f.ui_ms = p.ui_ms, f.samples = st.samples;
+    f.layout = c.options().layout;
     f.width = c.shown().frame->width, f.height = c.shown().frame->height;
     f.method = c.built_params().method, f.isa = st.isa;
     f.table_size = c.built_params().table_size, f.bake_us = c.scene().bake_us, f.ess_us = c.scene().ess_us;

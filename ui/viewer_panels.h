@@ -28,8 +28,10 @@ void draw_dialogs(ViewerController& c);
 
 // [SECTION] Side panel, view and status line (viewer_panels.cpp)
 void draw_side_panel(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size);
-// The rendered image (`texture`, 0 for none) with the pointer forwarded to the camera.
-void draw_view(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size, ImTextureID texture);
+// The rendered image (`texture`, 0 for none) with the pointer forwarded to the camera;
+// opaque_begin (may be null) runs in the GL draw before the image to switch blending off.
+void draw_view(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size, ImTextureID texture,
+               ImDrawCallback opaque_begin);
 void draw_status(ViewerController& c, const PanelState& p, ImVec2 pos, ImVec2 size);
 
 }  // namespace tauview::ui

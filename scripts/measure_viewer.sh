@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Measures what the viewer adds to a frame, in a real window under Xvfb (1280x800): opens VOLUME,
+# re-renders the same view N times (the R key: reset view, a new full frame each time) and reads
+# each frame's render time from --frame-log; then the viewer's CPU use while idle. Prints the
+# median render_ms, the idle CPU (% of one core) and where the screenshot is.
+# Usage: scripts/measure_viewer.sh TAUVIEW VOLUME OUTDIR [N] [extra viewer options...]
+set -euo pipefail
+TAUVIEW=$1 VOLUME=$2 OUT=$3 N=${4:-8}
+shift 4 || shift $#
+mkdir -p "$OUT"
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done; }
+trap cleanup EXIT
+exec 3> "$OUT/displayfd"
+Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp -noreset > "$OUT/xvfb.log" 2>&1 &
+pids+=($!)
+exec 3>&-
+for _ in $(seq 100); do [ -s "$OUT/displayfd" ] && break; sleep 0.1; done
+export DISPLAY=":$(head -n1 "$OUT/displayfd" | tr -d '[:space:]')"
+rm -f "$OUT/frames.csv"
+"$TAUVIEW" "$VOLUME" --no-ini --window 1280x800 --frame-log "$OUT/frames.csv" "$@" > "$OUT/viewer.log" 2>&1 &
+viewer=$!
+pids+=($viewer)
+wid=$(timeout 30 xdotool search --sync --name '^tauview' | head -n1)
+for _ in $(seq 300); do case "$(xdotool getwindowname "$wid")" in "tauview — "*) break ;; esac; sleep 0.2; done
+rows() { echo $(( $(wc -l < "$OUT/frames.csv") - 1 )); }
+wait_rows() { local want=$1; for _ in $(seq 600); do [ "$(rows)" -ge "$want" ] && return 0; sleep 0.1; done; echo "timeout waiting for frame $want" >&2; return 1; }
+wait_rows 1
+sleep 1
+xdotool mousemove 300 400
+# CPU seconds per thread group: the UI thread, Mesa's llvmpipe threads (the UI's GL), the rest
+# (render thread, worker pool, loader).
+cpu() {
+  python3 - "$viewer" <<'PY'
+import os, sys
+pid = sys.argv[1]; hz = os.sysconf("SC_CLK_TCK"); g = {"ui": 0.0, "gl": 0.0, "render": 0.0}
+for tid in os.listdir(f"/proc/{pid}/task"):
+    try: st = open(f"/proc/{pid}/task/{tid}/stat").read()
+    except OSError: continue
+    name = st[st.index("(") + 1:st.rindex(")")]; f = st[st.rindex(")") + 2:].split()
+    t = (int(f[11]) + int(f[12])) / hz
+    g["ui" if tid == pid else "gl" if name.startswith("llvmpipe") else "render"] += t
+print(g["ui"], g["gl"], g["render"])
+PY
+}
+c0=$(cpu)
+for i in $(seq "$N"); do
+  have=$(rows)
+  xdotool keydown r; sleep 0.05; xdotool keyup r
+  wait_rows $((have + 1))
+  sleep 0.3
+done
+c1=$(cpu)
+sleep 1
+import -window root "PNG24:$OUT/window.png"
+xdotool mousemove 1279 799
+sleep 1
+# Idle: CPU seconds of the viewer over 5 s with nothing happening.
+ticks() { awk '{print $14 + $15}' "/proc/$viewer/stat"; }
+t0=$(ticks); sleep 5; t1=$(ticks)
+hz=$(getconf CLK_TCK)
+idle=$(python3 -c "print(f'{($t1 - $t0) / $hz / 5 * 100:.1f}')")
+python3 - "$OUT/frames.csv" "$idle" "$c0" "$c1" "$N" <<'PY'
+import csv, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+full = [float(r["render_ms"]) for r in rows[1:] if r["pass"] == "final"]
+print(f"frames {len(rows)}; re-rendered full frames {len(full)}: render_ms median {statistics.median(full):.1f} "
+      f"(min {min(full):.1f}, max {max(full):.1f}); idle CPU {sys.argv[2]}% of a core")
+c0 = [float(x) for x in sys.argv[3].split()]; c1 = [float(x) for x in sys.argv[4].split()]; n = int(sys.argv[5])
+d = [1000 * (b - a) / n for a, b in zip(c0, c1)]
+print(f"CPU ms per re-rendered frame: UI thread {d[0]:.1f}, llvmpipe {d[1]:.1f}, render threads {d[2]:.1f}")
+PY
