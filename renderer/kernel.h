@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "alpha.h"
+#include "lighting.h"
 #include "render.h"
 
 namespace tauview {
@@ -30,6 +31,9 @@ struct RayFrame {
   float dir[3] = {};  // ortho: the direction in voxel coordinates
   float inv_spacing[3] = {1, 1, 1};
   float hi[3] = {};   // the box is [0, n - 1] per axis
+  // RenderOptions::piece in voxel coordinates (own may be infinite): setup_ray's rule.
+  bool piece = false;
+  float whole_lo[3] = {}, whole_hi[3] = {}, own_lo[3] = {}, own_hi[3] = {};
 };
 
 // Everything a tile kernel reads; immutable during a frame.
@@ -53,6 +57,15 @@ struct KernelContext {
   float threshold = -1;  // table coordinate; -1 when off or not skipping
   float table_top = 255;  // size - 1
   float coord_scale = 1, coord_offset = 0;
+  // Shading (lighting.h, kernel_shading.h), when opts.shading.on: gradients from the volume's
+  // shading layout (shaded8/16: value and gradient per voxel; a shaded frame reads its values
+  // there too, whatever opts.layout says), or, where that layout would not fit
+  // opts.gradient_budget, the analytic gradient of each trilinear cell of the samples above.
+  bool shade = false;
+  LightSetup light;
+  const uint32_t* shaded8 = nullptr;
+  const uint64_t* shaded16 = nullptr;
+  float grad_scale[3] = {1, 1, 1};  // cell gradients: voxel -> world units (1 / spacing)
   // ESS screen coverage (SIMD kernels): per block of kCoverageBlock^2 pixels, the range of ray
   // parameters t (world distance along the ray) at which its rays can meet a non-empty
   // macrocell: {t_min, t_max}, empty (t_min > t_max) when the projections of those cells' boxes,
@@ -113,6 +126,10 @@ struct RaySetup {
 
 // Fills c.rays from c.camera, c.opts (image size), c.box_min, c.spacing and c.nx/ny/nz.
 void make_ray_frame(KernelContext& c);
+
+// RenderOptions::piece: the samples of the ray (origin o, direction d, voxel coordinates) that
+// this piece composites, as r.t0, k_full, tail and t_tail; false when there are none.
+bool piece_range(const RayFrame& f, const float o[3], const float d[3], float step, RaySetup& r);
 
 // Builds the set-up for pixel (px, py); with ctx.ess, spans cover only non-empty macrocells
 // (padded by one sample each side), so skipping can only remove exactly-zero segments.
