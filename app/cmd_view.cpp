@@ -31,6 +31,8 @@ int cmd_view(const std::vector<std::string>& argv) {
   p.option("--ini", "FILE", "layout file (default $XDG_CONFIG_HOME/tauview/imgui.ini)",
            [&](const std::string& v) { cfg.ini_path = v; });
   p.flag("--no-ini", "neither read nor write a layout file", [&] { cfg.no_ini = true; });
+  p.option("--frame-log", "FILE", "write one CSV row per displayed frame to FILE (docs/viewer.md)",
+           [&](const std::string& v) { cfg.frame_log = v; });
   cli::add_volume_options(p, cfg.raw);
   cli::add_scene_options(p, so);
   cli::add_camera_options(p, cam);
