@@ -64,6 +64,19 @@ struct RenderOptions {
   int lattice_stride = 1, lattice_x = 0, lattice_y = 0;
   int lattice_width() const { return (width - lattice_x + lattice_stride - 1) / lattice_stride; }
   int lattice_height() const { return (height - lattice_y + lattice_stride - 1) / lattice_stride; }
+  // One piece of a larger volume (distributed rendering, docs/paraview.md); boxes in world units
+  // of this render (the piece's own box centred on the origin). Samples sit at t_enter + k d from
+  // the ray's entry into `whole` (every piece of a ray samples the same positions), and this
+  // piece composites the segments whose far sample lies in its half-open box own [lo, hi) (the
+  // whole ray's partial last segment: its exit point). So the pieces' segments are those of the
+  // whole volume's ray, each counted once. Give own's faces on the whole box's boundary an
+  // infinite coordinate (a piece owns what leaves through them). A segment's near sample may lie
+  // up to d outside own: the piece's data must reach that far (ghost levels), else it reads
+  // samples clamped to its edge.
+  struct Piece {
+    Vec3 whole_lo, whole_hi, own_lo, own_hi;
+  };
+  std::optional<Piece> piece;
   // Gradient lighting (lighting.h), off by default.
   Shading shading;
   // Shading's precomputed gradients (PreparedVolume::shaded8/16) are used up to this many

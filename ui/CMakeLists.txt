@@ -6,6 +6,7 @@
 add_library(tauview_viewer_model STATIC
   arcball.cpp
   frame_governor.cpp
+  frame_log.cpp
   refinement.cpp
   render_loop.cpp
   render_settings.cpp
