@@ -38,6 +38,9 @@ int cmd_view(const std::vector<std::string>& argv) {
   cli::add_camera_options(p, cam);
   cli::add_engine_options(p, cfg.options);
   if (!p.parse(argv)) return 0;
+  // Without --layout the viewer picks the layout by memory (ui/render_settings.h).
+  for (const std::string& a : argv)
+    if (a == "--layout" || a.rfind("--layout=", 0) == 0) cfg.layout_given = true;
   if (p.positional.empty() && p.session) p.positional.push_back(p.session->volume);
   if (p.positional.size() > 1) throw Error("the viewer takes at most one VOLUME (a file or builtin:NAME)");
   if (!p.positional.empty()) cfg.volume = p.positional[0];

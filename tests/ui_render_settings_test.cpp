@@ -206,3 +206,20 @@ TEST(RenderSettings, TheRenderThreadRendersWhatThePanelSet) {
   const PublishedFrame with = render(panel, base, thresholded), without = render(panel, base, tf);
   EXPECT_GT(test::compare(*with.frame, *without.frame).max, 0.01f);
 }
+
+TEST(RenderSettings, AutomaticLayoutIsRedundantUnderAQuarterOfRam) {
+  const uint64_t gib = uint64_t(1) << 30;
+  // bonsai 256^3 uint8: 16 MiB plain, 8 x 255^3 bytes = 126.5 MiB redundant.
+  const uint64_t plain = uint64_t(256) * 256 * 256, red = uint64_t(255) * 255 * 255 * 8;
+  EXPECT_EQ(choose_layout(LayoutMode::automatic, plain, red, 24 * gib), Layout::redundant);
+  EXPECT_EQ(choose_layout(LayoutMode::automatic, plain, red, gib / 2), Layout::plain);  // 142.5 MiB >= 128 MiB
+  EXPECT_EQ(choose_layout(LayoutMode::automatic, plain, red, 4 * (plain + red)), Layout::plain);  // not under
+  EXPECT_EQ(choose_layout(LayoutMode::automatic, plain, red, 4 * (plain + red) + 4), Layout::redundant);
+  // A generated 1024^3 uint8 needs 1 GiB + 8 GiB: plain on a 24 GiB machine.
+  EXPECT_EQ(choose_layout(LayoutMode::automatic, gib, 8 * gib, 24 * gib), Layout::plain);
+  EXPECT_EQ(choose_layout(LayoutMode::automatic, plain, red, 0), Layout::plain);  // memory unknown
+  // An explicit choice is kept whatever the memory.
+  EXPECT_EQ(choose_layout(LayoutMode::plain, plain, red, 24 * gib), Layout::plain);
+  EXPECT_EQ(choose_layout(LayoutMode::redundant, gib, 8 * gib, gib), Layout::redundant);
+  EXPECT_GT(physical_memory_bytes(), uint64_t(0));
+}

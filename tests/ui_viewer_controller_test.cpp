@@ -280,3 +280,38 @@ TEST(FrameLog, TheControllerLogsOneRowPerNewFrameWithItsInputAndPass) {
   EXPECT_LE(std::stod(field(2, 1)), std::stod(field(2, 0)));
   std::filesystem::remove(path);
 }
+
+TEST(ViewerController, ChoosesTheVoxelLayoutByMemoryUnlessTold) {
+  {
+    ViewerController c(small_config());
+    c.set_ram_bytes(uint64_t(1) << 34);  // 16 GiB: the ramp's layouts fit many times
+    open(c);
+    EXPECT_EQ(c.layout_mode(), LayoutMode::automatic);
+    EXPECT_EQ(c.options().layout, Layout::redundant);
+    const std::vector<float> redundant = pixels(c);
+    // The toggle: plain renders the same image (the layouts hold the same samples).
+    c.set_layout_mode(LayoutMode::plain);
+    EXPECT_EQ(c.options().layout, Layout::plain);
+    ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+    EXPECT_EQ(pixels(c), redundant);
+  }
+  {
+    ViewerController c(small_config());
+    c.set_ram_bytes(4096);  // a machine too small for the redundant copy
+    open(c);
+    EXPECT_EQ(c.options().layout, Layout::plain);
+    c.set_layout_mode(LayoutMode::redundant);
+    EXPECT_EQ(c.options().layout, Layout::redundant);
+    EXPECT_TRUE(c.needs_redraw());  // a new request is due
+  }
+  {
+    ViewerConfig cfg = small_config();
+    cfg.layout_given = true;  // --layout plain
+    cfg.options.layout = Layout::plain;
+    ViewerController c(cfg);
+    c.set_ram_bytes(uint64_t(1) << 34);
+    open(c);
+    EXPECT_EQ(c.layout_mode(), LayoutMode::plain);
+    EXPECT_EQ(c.options().layout, Layout::plain);
+  }
+}

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <unistd.h>
+
 namespace tauview::ui {
 
 bool early_termination(const RenderOptions& o) { return o.ert > 0; }
@@ -18,6 +20,28 @@ int threads_shown(const RenderOptions& o, int hardware_threads) {
 int resolution_percent(float resolution) { return int(std::lround(resolution * 100)); }
 
 float resolution_from_percent(int percent) { return percent / 100.0f; }
+
+const char* layout_mode_label(LayoutMode m) {
+  switch (m) {
+    case LayoutMode::automatic: return "auto";
+    case LayoutMode::plain: return "plain";
+    case LayoutMode::redundant: return "redundant";
+  }
+  return "?";
+}
+
+Layout choose_layout(LayoutMode mode, uint64_t plain_bytes, uint64_t redundant_bytes, uint64_t ram_bytes) {
+  if (mode == LayoutMode::plain) return Layout::plain;
+  if (mode == LayoutMode::redundant) return Layout::redundant;
+  // Both stay in memory (the plain samples feed ESS and the histogram); a quarter of RAM leaves
+  // room for the rest of the process and the machine.
+  return plain_bytes + redundant_bytes < ram_bytes / 4 ? Layout::redundant : Layout::plain;
+}
+
+uint64_t physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? uint64_t(pages) * uint64_t(page) : 0;
+}
 
 void set_threshold_enabled(TfEditorModel& m, bool on) {
   const DataWindow w = m.window();

@@ -1,9 +1,10 @@
 // The Rendering panel's controls as functions of the state they edit, and the request the
 // render thread receives for them. The widgets only call these, so tests check without a window
 // that each control (method, sample distance, table size, threshold, ERT, ESS, threads, ISA,
-// resolution) reaches the scene snapshot or the RenderOptions.
+// resolution, voxel layout) reaches the scene snapshot or the RenderOptions.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "render.h"
@@ -32,6 +33,16 @@ float resolution_from_percent(int percent);
 // The threshold checkbox: on puts the threshold at a tenth of the data window, off removes it
 // (one undo step either way).
 void set_threshold_enabled(TfEditorModel& m, bool on);
+
+// The voxel layout: the redundant one (each cell's 8 corners together, one load per sample) is
+// faster but takes 8 samples per cell, 8x the plain samples' memory
+// (PreparedVolume::redundant_bytes). `automatic` takes it when plain + redundant need under a quarter of RAM.
+enum class LayoutMode { automatic, plain, redundant };
+inline constexpr int kLayoutModeCount = 3;
+const char* layout_mode_label(LayoutMode m);
+Layout choose_layout(LayoutMode mode, uint64_t plain_bytes, uint64_t redundant_bytes, uint64_t ram_bytes);
+// The machine's physical memory (0 when unknown: then automatic takes plain).
+uint64_t physical_memory_bytes();
 
 // The parameters of the next scene snapshot: the panel's, with the editor's threshold and window.
 SceneParams scene_params_for(SceneParams panel, const TfEditorModel& tf);

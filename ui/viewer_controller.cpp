@@ -43,6 +43,7 @@ ViewerController::ViewerController(const ViewerConfig& cfg, std::function<void()
   dialogs_.render_path.set("render.png");
   dialogs_.window_path.set("window.png");
   if (cfg_.frame_log) frame_log_.open(*cfg_.frame_log);
+  if (cfg_.layout_given) layout_mode_ = cfg_.options.layout == Layout::redundant ? LayoutMode::redundant : LayoutMode::plain;
 }
 
 // The render thread reads only its requests' snapshots, but it calls `wake`, which may reach
@@ -108,6 +109,7 @@ void ViewerController::install(LoadedVolume v) {
     arcball_.reset();
   }
   volume_ = std::move(v);
+  apply_layout_mode();
   histogram_ = volume_->histogram, histogram_window_ = volume_->window;
   if (pending_session_) {
     apply_session(*pending_session_);
@@ -137,6 +139,22 @@ void ViewerController::apply_preset(int index) {
   if (!volume_) return;
   preset_ = index;
   apply_tf_preset(tf_, index, volume_->default_tf);
+}
+
+void ViewerController::set_layout_mode(LayoutMode m) {
+  layout_mode_ = m;
+  apply_layout_mode();
+}
+
+void ViewerController::apply_layout_mode() {
+  const Layout before = options_.layout;
+  if (volume_) {
+    const PreparedVolume& pv = *volume_->volume;
+    options_.layout = choose_layout(layout_mode_, pv.plain_bytes(), pv.redundant_bytes(), ram_bytes_);
+  } else if (layout_mode_ != LayoutMode::automatic) {
+    options_.layout = layout_mode_ == LayoutMode::redundant ? Layout::redundant : Layout::plain;
+  }
+  if (options_.layout != before) request_dirty_ = true;
 }
 
 void ViewerController::reset_view() { arcball_.reset(), request_dirty_ = true, note_input(); }

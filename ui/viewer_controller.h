@@ -24,6 +24,7 @@
 #include "io/session.h"
 #include "io/volume_io.h"
 #include "render.h"
+#include "render_settings.h"
 #include "render_size.h"
 #include "render_thread.h"
 #include "scene_builder.h"
@@ -56,6 +57,8 @@ struct ViewerConfig {
   bool no_ini = false;
   // One CSV row per displayed frame (frame_log.h).
   std::optional<std::string> frame_log;
+  // --layout given: options.layout is the user's choice; otherwise the viewer chooses by memory.
+  bool layout_given = false;
 };
 
 // A text field backed by a fixed buffer (ImGui 1.86 has no std::string InputText).
@@ -120,6 +123,11 @@ class ViewerController {
   bool& half_res_drag() { return half_res_drag_; }
   std::array<float, 3>& background() { return background_; }
   int& preset() { return preset_; }
+  // The voxel layout control: automatic (by memory, see choose_layout), plain or redundant.
+  LayoutMode layout_mode() const { return layout_mode_; }
+  void set_layout_mode(LayoutMode m);
+  // The machine's memory the automatic choice is made against (tests set it).
+  void set_ram_bytes(uint64_t bytes) { ram_bytes_ = bytes; }
   void apply_preset(int index);
   // Camera edits (menu, keys, panel): each asks for a new frame.
   void reset_view();
@@ -227,6 +235,9 @@ class ViewerController {
   float resolution_ = 1.0f;  // render resolution relative to the view's pixels
   bool half_res_drag_ = true;
   int preset_ = 0;
+  LayoutMode layout_mode_ = LayoutMode::automatic;
+  uint64_t ram_bytes_ = physical_memory_bytes();
+  void apply_layout_mode();
   std::vector<uint64_t> histogram_;
   DataWindow histogram_window_;
 

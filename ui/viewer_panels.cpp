@@ -155,6 +155,21 @@ void draw_render_section(ViewerController& c) {
     }
     ImGui::EndCombo();
   }
+  // The voxel layout: auto shows what it chose (the redundant layout is built on its first frame).
+  const auto layout_label = [&](LayoutMode m) {
+    std::string label = layout_mode_label(m);
+    if (m == LayoutMode::automatic) label += std::string(" (") + layout_name(c.options().layout) + ")";
+    return label;
+  };
+  if (ImGui::BeginCombo("Voxel layout", layout_label(c.layout_mode()).c_str())) {
+    for (int i = 0; i < kLayoutModeCount; ++i)
+      if (ImGui::Selectable(layout_label(LayoutMode(i)).c_str(), LayoutMode(i) == c.layout_mode()))
+        c.set_layout_mode(LayoutMode(i));
+    ImGui::EndCombo();
+  }
+  if (ImGui::IsItemHovered() && c.volume())
+    ImGui::SetTooltip("redundant: 8 corners per cell, %s bytes more; auto takes it under a quarter of RAM",
+                      human_count(double(c.volume()->volume->redundant_bytes())).c_str());
   int pct = resolution_percent(c.resolution());
   if (ImGui::SliderInt("Resolution", &pct, 25, 100, "%d%%"))
     c.resolution() = resolution_from_percent(pct), c.camera_changed();
