@@ -2,10 +2,13 @@
 tauview_test(io_formats_test SOURCES io_formats_test.cpp LABELS unit LIBS ZLIB::ZLIB)
 tauview_test(io_tf_session_test SOURCES io_tf_session_test.cpp LABELS unit)
 if(TAUVIEW_HAVE_ITK)
-  find_package(ITK 5 QUIET COMPONENTS ITKIOImageBase ITKIOGDCM)
+  find_package(ITK 5 QUIET COMPONENTS ITKIOImageBase ITKIOGDCM ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOVTK)
   # Writes a small DICOM series with ITK's GDCM ImageIO, then reads it back through tauview.
   tauview_test(io_dicom_test SOURCES io_dicom_test.cpp LABELS unit LIBS ${ITK_LIBRARIES})
   target_include_directories(io_dicom_test SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
+  # What the header probe guards: ITK alone accepts each truncated file; load_volume does not.
+  tauview_test(io_header_probe_test SOURCES io_header_probe_test.cpp LABELS unit LIBS ZLIB::ZLIB ${ITK_LIBRARIES})
+  target_include_directories(io_header_probe_test SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
 endif()
 
 # The command line on hand-written files: exit codes and one-line errors.

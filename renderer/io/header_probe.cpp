@@ -116,6 +116,7 @@ VolumeKind detect_volume_kind(const std::string& path, bool have_raw_dims) {
   if (head.rfind("# vtk DataFile", 0) == 0) return VolumeKind::vtk;
   if (head.size() >= 132 && head.compare(128, 4, "DICM") == 0) return VolumeKind::dicom;
   if (head.size() >= 348 && (head.compare(344, 4, std::string("n+1\0", 4)) == 0)) return VolumeKind::nifti;
+  if (head.size() >= 8 && (head.compare(4, 4, std::string("n+2\0", 4)) == 0)) return VolumeKind::nifti;
   return VolumeKind::raw;
 }
 
@@ -289,14 +290,38 @@ DataLocation probe_vtk(std::string_view head, const std::string& what) {
   return loc;
 }
 
+namespace {
+const char* nifti2_message() {
+  return ": NIfTI-2 files (540-byte header) are not supported: ITK 5.2, which tauview reads NIfTI "
+         "through, reads only NIfTI-1; save it as NIfTI-1 (or NRRD)";
+}
+}  // namespace
+
+void refuse_nifti2(const std::string& path) {
+  std::string head;
+  try {
+    head = ends_with(lower(path), ".gz") ? read_gz_head(path, 8) : read_head(path, 8);
+  } catch (const Error&) {
+    return;  // the reader reports unreadable files
+  }
+  if (head.size() < 8) return;
+  int32_t sizeof_hdr;
+  std::memcpy(&sizeof_hdr, head.data(), 4);
+  uint32_t u = uint32_t(sizeof_hdr);
+  u = (u >> 24) | ((u >> 8) & 0xff00u) | ((u << 8) & 0xff0000u) | (u << 24);
+  if ((sizeof_hdr == 540 || u == 540) && head.compare(4, 3, "n+2") == 0) throw Error(path + nifti2_message());
+}
+
 DataLocation probe_nifti(std::string_view head, bool gzipped, const std::string& what) {
   if (head.size() < 348) throw Error(what + ": truncated NIfTI header (" + std::to_string(head.size()) + " of 348 bytes)");
   int32_t sizeof_hdr;
   std::memcpy(&sizeof_hdr, head.data(), 4);
   bool swap = false;
+  if (sizeof_hdr == 540) throw Error(what + nifti2_message());
   if (sizeof_hdr != 348) {
     uint32_t u = uint32_t(sizeof_hdr);
     u = (u >> 24) | ((u >> 8) & 0xff00u) | ((u << 8) & 0xff0000u) | (u << 24);
+    if (u == 540) throw Error(what + nifti2_message());
     if (u != 348) throw Error(what + ": not a NIfTI-1 file (header size " + std::to_string(sizeof_hdr) + ")");
     swap = true;
   }

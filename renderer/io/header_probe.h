@@ -36,6 +36,12 @@ DataLocation probe_meta(std::string_view head, const std::string& what);
 DataLocation probe_vtk(std::string_view head, const std::string& what);
 DataLocation probe_nifti(std::string_view head, bool gzipped, const std::string& what);
 
+// NIfTI-2 files (540-byte header, magic n+2) are refused with an error that says why: ITK 5.2,
+// which tauview reads NIfTI through, reads only NIfTI-1 (its niftilib has no NIfTI-2 code; it
+// calls such a file "not a NIFTI file"). tests/io_header_probe_test.cpp checks that ITK still
+// cannot read one, so this refusal goes when a newer ITK does. No-op for other files.
+void refuse_nifti2(const std::string& path);
+
 // Checks that the file(s) behind `path` hold at least `bytes` bytes of samples (`samples`
 // values for text encodings) where the header says they are. Throws Error naming the file:
 // "truncated: the header claims N bytes of samples, the file holds M". DICOM is checked per slice

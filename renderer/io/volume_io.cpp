@@ -426,6 +426,7 @@ Volume load_volume(const std::string& spec, const RawOptions& given, const Progr
       v = read_dat(spec, progress, &m);
       break;
     default:
+      if (kind == VolumeKind::nifti) refuse_nifti2(spec);  // before ITK, which calls it "not NIfTI"
       v = read_itk(spec, kind, progress, m);
       break;
   }
