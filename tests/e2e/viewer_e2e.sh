@@ -7,7 +7,9 @@
 #      `--table-size`, `--range` and `--session` reach the scene that is rendered (the line
 #      --screenshot prints comes from the baked tables); bad scenes and volumes fail with one line;
 #   3. the running viewer is driven with xdotool: a left drag in the view rotates the volume
-#      (view area differs, panel unchanged), a click in the TF plot adds a point (image changes),
+#      (view area differs, panel unchanged) and --frame-log has its shape (a header, one row per
+#      displayed frame, interactive frames during the drag, a final one after), a click in the TF
+#      plot adds a point (image changes),
 #      Ctrl+Z undoes it (image back); a volume that fails to open (File > Open, Ctrl+O) shows an
 #      error and keeps the previous volume; a good one opens; a file dropped on the window (XDND)
 #      opens; screenshots with `import -window root`;
@@ -129,7 +131,7 @@ png_size() { python3 -c "import struct,sys;d=open(sys.argv[1],'rb').read(24);pri
 [ "$(png_size h.png)" = "700x500" ] || fail "the saved window size was not restored: $(png_size h.png)"
 
 step "interactive: drag rotates, TF click edits, Ctrl+Z undoes"
-timeout 300 "$TAUVIEW" builtin:marschner-lobb "${common[@]}" --step 1 > viewer.log 2>&1 &
+timeout 300 "$TAUVIEW" builtin:marschner-lobb "${common[@]}" --step 1 --frame-log frames.csv > viewer.log 2>&1 &
 viewer=$!
 pids+=($viewer)
 wid=$(timeout 30 xdotool search --sync --name '^tauview' | head -n1) || fail "no viewer window"
@@ -163,6 +165,33 @@ xdotool mouseup 1
 settle after_drag.png
 check differ before.png after_drag.png $VIEW 0.5 || fail "drag did not rotate the volume"
 check lit after_drag.png $PANEL 100 0.02 || fail "panel gone after the drag"
+
+step "--frame-log: one row per displayed frame, the drag's frames carry its input"
+# The shape, not the speed: the header, then rows whose fields parse, display times that grow,
+# input times not after their frame, frames made while the drag moved, and a final image.
+python3 - frames.csv <<'PY' || fail "frames.csv: $(head -c 2000 frames.csv)"
+import sys
+lines = open(sys.argv[1]).read().splitlines()
+assert lines[0] == "t_ms,input_t_ms,render_ms,scale,step,pass,cancelled", lines[0]
+rows = [l.split(",") for l in lines[1:]]
+assert len(rows) >= 3, f"{len(rows)} rows"
+prev = -1.0
+for r in rows:
+    assert len(r) == 7, r
+    t, inp, ms, scale, step, pas, canc = r
+    t = float(t); assert t > prev, f"t_ms {t} after {prev}"; prev = t
+    if inp: assert 0 <= float(inp) <= t, r
+    assert float(ms) > 0 and 0 < float(scale) <= 1 and float(step) > 0, r
+    assert pas in ("interactive", "refine", "final"), r
+    assert int(canc) >= 0, r
+assert rows[0][1] == "", "the first frame reflects no input"
+with_input = [r for r in rows if r[1]]
+assert with_input, "no frame reflects the drag"
+assert any(r[5] == "interactive" for r in with_input), "no interactive frame during the drag"
+assert rows[-1][5] == "final" and float(rows[-1][3]) == 1, f"last row {rows[-1]}"
+print(f"  frames.csv: {len(rows)} rows, {len(with_input)} after input, "
+      f"{sum(r[5] == 'interactive' for r in rows)} interactive, last {rows[-1][5]}")
+PY
 
 # A click high in the TF plot, at a low data value: adds an opaque opacity point.
 # (Press and release in separate frames: under Xvfb a bare `click` can land in one poll.)
