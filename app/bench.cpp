@@ -497,8 +497,17 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
     cost.bake_us = median_time_us(101, [&] { t = bake_for(s.tf, p, pv.volume()); });
     EmptySpaceMap e;
     cost.classify_us = median_time_us(101, [&] { e = classify_macrocells(pv, t); });
-    p.full_table = true;
-    cost.full_ms = median_time_us(5, [&] { t = bake_for(s.tf, p, pv.volume()); }) / 1e3;
+    // The 2D table alone, from the summed integrals: what a TF edit adds for preint-full.
+    auto full_ms = [&](int size, int reps) {
+      BakeParams q = p;
+      q.size = size;
+      std::vector<double> T = summed_integrals(s.tf, q);
+      std::vector<Rgba> full;
+      return median_time_us(reps, [&] { full = full_table(T.data(), size); }) / 1e3;
+    };
+    cost.full_ms = full_ms(256, 101);
+    cost.full_1024_ms = full_ms(1024, 11);
+    cost.full_4096_ms = full_ms(4096, 3);
     out.tf_cost = cost;
   }
 
@@ -653,6 +662,8 @@ Json to_json(const BenchResult& r) {
       t.set("bake_us", Json::number(s.tf_cost->bake_us));
       t.set("classify_macrocells_us", Json::number(s.tf_cost->classify_us));
       t.set("preint_full_table_ms", Json::number(s.tf_cost->full_ms));
+      t.set("preint_full_table_1024_ms", Json::number(s.tf_cost->full_1024_ms));
+      t.set("preint_full_table_4096_ms", Json::number(s.tf_cost->full_4096_ms));
       sj.set("tf_change", std::move(t));
     }
     if (s.ratios) {
@@ -773,8 +784,9 @@ std::string extras_text(const SceneResult& s, const std::string& bullet) {
     o << bullet << "memory: plain layout " << fmt("%.2f", s.plain_bytes / 1048576.0) << " MiB\n";
   if (s.tf_cost)
     o << bullet << "TF change: bake() " << fmt("%.1f", s.tf_cost->bake_us) << " us, classify_macrocells "
-      << fmt("%.1f", s.tf_cost->classify_us) << " us, bake() with preint-full's 2D table "
-      << fmt("%.2f", s.tf_cost->full_ms) << " ms (medians)\n";
+      << fmt("%.1f", s.tf_cost->classify_us) << " us, preint-full's 2D table "
+      << fmt("%.3f", s.tf_cost->full_ms) << " ms (1024 entries " << fmt("%.1f", s.tf_cost->full_1024_ms)
+      << " ms, 4096 " << fmt("%.0f", s.tf_cost->full_4096_ms) << " ms) (medians)\n";
   if (s.ratios) {
     const auto& q = *s.ratios;
     o << bullet << "one thread, " << method_name(q.method) << " d=" << fmt("%g", q.step) << ": best ("

@@ -90,7 +90,8 @@ struct TableSizePoint {
 struct TfChangeCost {
   double bake_us = 0;      // bake() of the summed, point and colour tables (no 2D table)
   double classify_us = 0;  // classify_macrocells()
-  double full_ms = 0;      // bake() with preint-full's 2D table
+  double full_ms = 0;      // preint-full's 2D table alone (full_table(), 256 entries, one core)
+  double full_1024_ms = 0, full_4096_ms = 0;  // the same with 1024 and 4096 entries
 };
 
 // One-thread speed ratios, preint at the table's larger d.

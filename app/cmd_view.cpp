@@ -50,8 +50,8 @@ int cmd_view(const std::vector<std::string>& argv) {
   cfg.scene.window = so.range;
   cfg.scene.table_size = so.table_size;
   // As `render` would say; in the window the same scene would only show an error.
-  if (so.method == Method::preint_full && so.table_size != 256)
-    throw Error("preint-full needs a table size of 256 (--table-size " + std::to_string(so.table_size) + ")");
+  if (so.method == Method::preint_full && so.table_size > 1024)
+    throw Error("preint-full needs a table size of 256 or 1024 (--table-size " + std::to_string(so.table_size) + ")");
   cfg.options.ert = so.ert;
   cfg.options.ess = so.ess;
   cli::read_engine_options(a, cfg.options);

@@ -5,6 +5,7 @@ add_library(tauview_renderer STATIC
   prepared_volume.cpp
   render.cpp
   tables.cpp
+  tables_full.cpp
   thread_pool.cpp
   transfer_function.cpp
   volume.cpp
@@ -17,3 +18,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/simd/simd.cmake)
 
 # File formats (zlib, ITK): kept out of the core so the renderer stays dependency-free.
 include(${CMAKE_CURRENT_SOURCE_DIR}/io/io.cmake)
+
+# The 2D-table builder's loops select with comparisons: without trapping math GCC if-converts and
+# vectorises them (no value changes; nothing reads the FP exception flags). Its polynomial takes
+# FMAs where the clone's ISA has them (the table is exact to 1e-10 either way; the kernels keep
+# -ffp-contract=off).
+set_source_files_properties(tables_full.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=fast")

@@ -60,14 +60,56 @@ void simpson(double u0, double u1, int n, F&& f, double out[4]) {
   }
 }
 
-}  // namespace
-
-BakedTables bake(const TransferFunction& tf, const BakeParams& p) {
+void check(const BakeParams& p) {
   if (p.size != 256 && p.size != 1024 && p.size != 4096)
     throw Error("table size must be 256, 1024 or 4096 (got " + std::to_string(p.size) + ")");
   if (!(p.step > 0) || !std::isfinite(p.step)) throw Error("sample distance must be positive");
   if (!(p.window.hi > p.window.lo) || !std::isfinite(p.window.lo) || !std::isfinite(p.window.hi))
     throw Error("data window must have lo < hi");
+}
+
+int zero_below_of(const BakeParams& p, double uc) { return p.threshold ? std::clamp(int(std::ceil(uc)), 0, p.size) : 0; }
+
+// The double-precision running integrals d * integral_0^u {c tau, tau} at each entry (4 per
+// entry), and which cells [i, i+1] have tau > 0.
+std::vector<double> integrate(const TransferFunction& tf, const BakeParams& p, int zero_below,
+                              std::vector<bool>* cell_nonzero) {
+  const int n = p.size;
+  const double w = (p.window.hi - p.window.lo) / (n - 1);
+  auto value_at = [&](double u) { return p.window.lo + u * w; };
+  const double zb = zero_below;
+  auto tau_at = [&](double u) { return u < zb ? 0.0 : tf.tau(value_at(u)); };
+  std::vector<double> T(size_t(n) * 4, 0.0);
+  if (cell_nonzero) cell_nonzero->assign(size_t(n), false);
+  double acc[4] = {0, 0, 0, 0};
+  for (int i = 1; i < n; ++i) {
+    // Integrate c tau and tau over the cell [i-1, i]; split at the threshold's zero edge.
+    double part[4];
+    simpson(i - 1, i, 8, [&](double u, double out[4]) {
+      double ta = tau_at(u);
+      auto c = tf.rgb(value_at(u));
+      out[0] = c[0] * ta, out[1] = c[1] * ta, out[2] = c[2] * ta, out[3] = ta;
+    }, part);
+    // Cells below the threshold's entry are zero as a whole, so T is constant on [0, zb].
+    if (i <= zero_below) part[0] = part[1] = part[2] = part[3] = 0;
+    for (int k = 0; k < 4; ++k) acc[k] += part[k] * p.step;
+    if (cell_nonzero) (*cell_nonzero)[size_t(i - 1)] = part[3] > 0;
+    for (int k = 0; k < 4; ++k) T[size_t(i) * 4 + k] = acc[k];
+  }
+  return T;
+}
+
+}  // namespace
+
+std::vector<double> summed_integrals(const TransferFunction& tf, const BakeParams& p) {
+  check(p);
+  BakedTables t;
+  t.size = p.size, t.window = p.window;
+  return integrate(tf, p, p.threshold ? zero_below_of(p, t.coord_of(*p.threshold)) : 0, nullptr);
+}
+
+BakedTables bake(const TransferFunction& tf, const BakeParams& p) {
+  check(p);
   const int n = p.size;
   BakedTables t;
   t.size = n;
@@ -79,37 +121,20 @@ BakedTables bake(const TransferFunction& tf, const BakeParams& p) {
   if (p.threshold) {
     double uc = t.coord_of(*p.threshold);
     t.threshold_coord = float(uc);
-    t.zero_below = std::clamp(int(std::ceil(uc)), 0, n);
+    t.zero_below = zero_below_of(p, uc);
   }
-  const double zb = t.zero_below;
-  auto tau_at = [&](double u) { return u < zb ? 0.0 : tf.tau(value_at(u)); };
   // Point tables: entry zero_below itself is zero too, so that standard's lerp below the
   // threshold reads only zeros.
   auto point_tau = [&](int i) { return (p.threshold && i <= t.zero_below) ? 0.0 : tf.tau(value_at(i)); };
 
+  std::vector<bool> cell_nonzero;
+  const std::vector<double> T = integrate(tf, p, t.zero_below, &cell_nonzero);
   t.summed.resize(size_t(n));
   t.point.resize(size_t(n));
   t.color_tau.resize(size_t(n));
-  std::vector<double> T(size_t(n) * 4, 0.0);  // double-precision running integrals
-  std::vector<bool> cell_nonzero(size_t(n), false);
-  double acc[4] = {0, 0, 0, 0};
   for (int i = 0; i < n; ++i) {
-    if (i > 0) {
-      // Integrate c tau and tau over the cell [i-1, i]; split at the threshold's zero edge.
-      double part[4];
-      simpson(i - 1, i, 8, [&](double u, double out[4]) {
-        double ta = tau_at(u);
-        auto c = tf.rgb(value_at(u));
-        out[0] = c[0] * ta, out[1] = c[1] * ta, out[2] = c[2] * ta, out[3] = ta;
-      }, part);
-      // Cells below the threshold's entry are zero as a whole, so T is constant on [0, zb].
-      if (i <= t.zero_below) part[0] = part[1] = part[2] = part[3] = 0;
-      for (int k = 0; k < 4; ++k) acc[k] += part[k] * p.step;
-      cell_nonzero[size_t(i - 1)] = part[3] > 0;
-    }
-    for (int k = 0; k < 4; ++k) T[size_t(i) * 4 + k] = acc[k];
+    const double* acc = &T[size_t(i) * 4];
     t.summed[size_t(i)] = {float(acc[0]), float(acc[1]), float(acc[2]), float(acc[3])};
-
     double ta = point_tau(i);
     auto c = tf.rgb(value_at(i));
     double alpha = -std::expm1(-ta * p.step);
@@ -121,46 +146,12 @@ BakedTables bake(const TransferFunction& tf, const BakeParams& p) {
   t.cell_prefix.assign(size_t(n) + 1, 0);
   for (int i = 0; i < n; ++i) t.cell_prefix[size_t(i) + 1] = t.cell_prefix[size_t(i)] + (cell_nonzero[size_t(i)] ? 1 : 0);
 
-  if (p.full_table) {
-    if (n != 256) throw Error("preint-full needs a table size of 256");
-    // Engel et al.'s 2D table with self-attenuation: the segment from s_f (front) to s_b
-    // (back) is cut into sub-segments, each integrated without self-attenuation (double
-    // precision, exact exp) and composited front to back.
-    auto lookup = [&](double u, double out[4]) {
-      int i = std::clamp(int(u), 0, n - 2);
-      double f = u - i;
-      for (int k = 0; k < 4; ++k) out[k] = T[size_t(i) * 4 + k] + f * (T[size_t(i + 1) * 4 + k] - T[size_t(i) * 4 + k]);
-    };
-    t.full.resize(size_t(n) * size_t(n));
-    for (int f = 0; f < n; ++f)
-      for (int b = 0; b < n; ++b) {
-        double lo[4], hi[4];
-        lookup(std::min(f, b), lo), lookup(std::max(f, b), hi);
-        double depth = hi[3] - lo[3];
-        if (f == b) depth = T[size_t(std::min(f + 1, n - 1)) * 4 + 3] - T[size_t(std::min(f + 1, n - 1) - 1) * 4 + 3];
-        int m = std::clamp(std::abs(b - f) + int(std::ceil(depth * 4)), 4, 64);
-        double C[3] = {0, 0, 0}, trans = 1;
-        for (int k = 0; k < m && trans > 0; ++k) {
-          double u0 = f + (b - f) * double(k) / m, u1 = f + (b - f) * double(k + 1) / m;
-          double e[4];
-          if (std::abs(u1 - u0) < 1e-9) {
-            int c = std::clamp(int(u0), 0, n - 2);
-            for (int q = 0; q < 4; ++q) e[q] = (T[size_t(c + 1) * 4 + q] - T[size_t(c) * 4 + q]) / m;
-          } else {
-            double a[4], z[4];
-            lookup(std::min(u0, u1), a), lookup(std::max(u0, u1), z);
-            for (int q = 0; q < 4; ++q) e[q] = (z[q] - a[q]) / std::abs(u1 - u0) / m;
-          }
-          double alpha = -std::expm1(-e[3]);
-          // Emission of a homogeneous sub-segment with self-attenuation: C = c (1 - e^-x),
-          // where c = K / T is the sub-segment's mean colour.
-          double scale = e[3] > 1e-12 ? alpha / e[3] : 1.0;
-          for (int q = 0; q < 3; ++q) C[q] += trans * e[q] * scale;
-          trans *= 1 - alpha;
-        }
-        t.full[size_t(f) * size_t(n) + size_t(b)] = {float(C[0]), float(C[1]), float(C[2]), float(1 - trans)};
-      }
-  }
+  // 4096 entries would take 256 MiB and about a second per TF edit (docs/bench.md): not offered.
+  if ((p.full_table || p.full_back_table) && n > 1024)
+    throw Error("preint-full needs a table size of 256 or 1024 (its 2D table at " + std::to_string(n) +
+                " entries takes " + std::to_string(size_t(n) * n * 16 >> 20) + " MiB)");
+  if (p.full_table) t.full = full_table(T.data(), n);
+  if (p.full_back_table) t.full_back = full_back_table(T.data(), n);
   return t;
 }
 

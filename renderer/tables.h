@@ -40,11 +40,12 @@ struct DataWindow {
 DataWindow default_window(const Volume& v);
 
 struct BakeParams {
-  int size = 256;                    // 256, 1024 or 4096
+  int size = 256;                    // 256, 1024 or 4096 (preint-full's 2D tables: 256 or 1024)
   double step = 1.0;                 // sample distance d in world units
   std::optional<double> threshold;   // data value; segments with s_max below it are skipped
   DataWindow window;
   bool full_table = false;           // build the 2D self-attenuating table (preint-full)
+  bool full_back_table = false;      // and its back-weighted companion (full_back, for lighting)
 };
 
 struct BakedTables {
@@ -65,8 +66,22 @@ struct BakedTables {
   std::vector<Rgba> point;
   // {c, tau d} at each entry: for the exact partial last segment of a ray.
   std::vector<Rgba> color_tau;
-  // preint-full: Engel et al.'s table, [front * size + back] -> {C, alpha} for length d.
+  // preint-full: Engel et al.'s table, [front * size + back] -> {C, alpha} for length d, with
+  // self-attenuation (full_table() below). size^2 entries of 16 bytes: 1 MiB at 256 entries,
+  // 16 MiB at 1024, 256 MiB at 4096.
   std::vector<Rgba> full;
+  // Interpolated pre-integrated lighting (Lum, Wilson and Ma 2004), beside `full` when
+  // BakeParams::full_back_table: [front * size + back] -> {C_back, alpha_back}, the integrals
+  // of `full` with the emission weighted by x / d (x the distance from the front sample):
+  //   C_back = integral_0^d (x/d) c tau e^{-integral_0^x tau} dx,
+  //   alpha_back = integral_0^d (x/d) tau e^{-integral_0^x tau} dx.
+  // With the lighting factor I(x) linear from I_f at the front sample to I_b at the back one,
+  // the lit segment is
+  //   C_lit = I_f (C - C_back) + I_b C_back      (colour: full.rgb, full_back.rgb)
+  // and a term added uncoloured (specular) weights the opacity the same way:
+  //   S_lit = S_f (alpha - alpha_back) + S_b alpha_back.
+  // Same memory as `full`; a constant I gives back `full` exactly.
+  std::vector<Rgba> full_back;
   // cell_prefix[i] = number of cells [j, j+1], j < i, on which any table is non-zero; an ESS
   // value range [a, b] is empty when no cell it reads is non-zero.
   std::vector<uint32_t> cell_prefix;
@@ -81,5 +96,21 @@ struct BakedTables {
 BakedTables bake(const TransferFunction& tf, const BakeParams& p);
 // bake() plus the storage-to-table map of this volume.
 BakedTables bake_for(const TransferFunction& tf, const BakeParams& p, const Volume& v);
+
+// [SECTION] preint-full's 2D tables (tables_full.cpp)
+
+// The double-precision running integrals behind BakedTables::summed: 4 per entry
+// {K_r, K_g, K_b, T}(i) = d * integral_0^i {c tau, tau}, the threshold folded in.
+std::vector<double> summed_integrals(const TransferFunction& tf, const BakeParams& p);
+// From those integrals (n entries, T[4 i + channel]): the self-attenuated table `full` and the
+// back-weighted `full_back`, in O(n^2) (incremental subrange integration, rows from the
+// previous row; tables_full.cpp has the derivation). Between entries the TF is taken as the
+// summed table's cell average, so a segment between entries f and b crosses |b - f| homogeneous
+// pieces of d / |b - f| each, composited exactly; f == b takes the cell [f, f+1] (the last
+// entry the last cell). One core, AVX2 clone, on the shared 2-core VM (2026-12-18): full_table
+// 0.5-0.6 ms for 256 entries, 20-27 ms for 1024, 0.85 s for 4096 (which bake() refuses: 256
+// MiB); full_back_table about 2.5x that. docs/bench.md has the bench's figures.
+std::vector<Rgba> full_table(const double* T, int n);
+std::vector<Rgba> full_back_table(const double* T, int n);
 
 }  // namespace tauview

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "error.h"
@@ -121,15 +120,258 @@ TEST(Tables, LargerTablesCoverTheSameWindow) {
   EXPECT_NEAR(big.summed[4095].a * 255.0 / 4095.0, small.summed[255].a, 1e-3 * small.summed[255].a);
 }
 
-TEST(Tables, RebuildIsFast) {
-  // Not a timing assertion: prints the figure the UI shows (the bench reports it properly).
+// [SECTION] preint-full's 2D tables
+
+// The construction the fast one replaced (until 2026-12-18, 103 ms for 256 entries), kept as
+// the slow reference: each segment cut into m sub-segments, each integrated without
+// self-attenuation from the summed table and composited as a homogeneous piece.
+std::vector<Rgba> old_full_table(const std::vector<double>& T, int n) {
+  auto lookup = [&](double u, double out[4]) {
+    int i = std::clamp(int(u), 0, n - 2);
+    double f = u - i;
+    for (int k = 0; k < 4; ++k) out[k] = T[size_t(i) * 4 + k] + f * (T[size_t(i + 1) * 4 + k] - T[size_t(i) * 4 + k]);
+  };
+  std::vector<Rgba> full(size_t(n) * size_t(n));
+  for (int f = 0; f < n; ++f)
+    for (int b = 0; b < n; ++b) {
+      double lo[4], hi[4];
+      lookup(std::min(f, b), lo), lookup(std::max(f, b), hi);
+      double depth = hi[3] - lo[3];
+      if (f == b) depth = T[size_t(std::min(f + 1, n - 1)) * 4 + 3] - T[size_t(std::min(f + 1, n - 1) - 1) * 4 + 3];
+      int m = std::clamp(std::abs(b - f) + int(std::ceil(depth * 4)), 4, 64);
+      double C[3] = {0, 0, 0}, trans = 1;
+      for (int k = 0; k < m && trans > 0; ++k) {
+        double u0 = f + (b - f) * double(k) / m, u1 = f + (b - f) * double(k + 1) / m;
+        double e[4];
+        if (std::abs(u1 - u0) < 1e-9) {
+          int c = std::clamp(int(u0), 0, n - 2);
+          for (int q = 0; q < 4; ++q) e[q] = (T[size_t(c + 1) * 4 + q] - T[size_t(c) * 4 + q]) / m;
+        } else {
+          double a[4], z[4];
+          lookup(std::min(u0, u1), a), lookup(std::max(u0, u1), z);
+          for (int q = 0; q < 4; ++q) e[q] = (z[q] - a[q]) / std::abs(u1 - u0) / m;
+        }
+        double alpha = -std::expm1(-e[3]);
+        double scale = e[3] > 1e-12 ? alpha / e[3] : 1.0;
+        for (int q = 0; q < 3; ++q) C[q] += trans * e[q] * scale;
+        trans *= 1 - alpha;
+      }
+      full[size_t(f) * size_t(n) + size_t(b)] = {float(C[0]), float(C[1]), float(C[2]), float(1 - trans)};
+    }
+  return full;
+}
+
+// The model's answer written out (O(n^3)): the |b - f| cells from f towards b, each a
+// homogeneous piece of d / |b - f| with the cell's average optical depth and colour,
+// composited front to back in double; `back` weights each piece's emission by x / d.
+Rgba composite_cells(const std::vector<double>& T, int n, int f, int b, bool back) {
+  int cells = std::abs(b - f), dir = b > f ? 1 : -1;
+  if (cells == 0) cells = 1;
+  double C[4] = {0, 0, 0, 0}, trans = 1;
+  for (int j = 0; j < cells; ++j) {
+    int cell = f == b ? std::min(f, n - 2) : dir > 0 ? f + j : f - 1 - j;
+    const double* lo = &T[size_t(cell) * 4];
+    const double* hi = lo + 4;
+    double t = (hi[3] - lo[3]) / cells;
+    // Sub-steps inside the piece, so that the x / d weight is integrated too.
+    const int sub = 64;
+    for (int k = 0; k < sub; ++k) {
+      double x = (j + (k + 0.5) / sub) / cells;  // x / d at the sub-step's midpoint
+      double a = -std::expm1(-t / sub);
+      double w = back ? x : 1.0;
+      for (int q = 0; q < 3; ++q) C[q] += trans * w * (hi[3] > lo[3] ? (hi[q] - lo[q]) / (hi[3] - lo[3]) : 0.0) * a;
+      C[3] += trans * w * a;
+      trans *= 1 - a;
+    }
+  }
+  return {float(C[0]), float(C[1]), float(C[2]), float(C[3])};
+}
+
+Rgba at(const std::vector<Rgba>& t, int n, int f, int b) { return t[size_t(f) * size_t(n) + size_t(b)]; }
+
+float channel(const Rgba& v, int ch) { return ch == 0 ? v.r : ch == 1 ? v.g : ch == 2 ? v.b : v.a; }
+
+double max_diff(const std::vector<Rgba>& a, const std::vector<Rgba>& b) {
+  double m = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    for (int ch = 0; ch < 4; ++ch) m = std::max(m, double(std::abs(channel(a[i], ch) - channel(b[i], ch))));
+  return m;
+}
+
+TEST(FullTable, MatchesTheOldConstruction) {
+  // The construction it replaced approximated the same model (sub-segments that straddle a
+  // cell taken as homogeneous). At the bench's d (0.45, 0.9) the two agree within 1e-5
+  // (measured 2.7e-6 and 3.4e-6); at d = 2 by 1.1e-5, where the old one's sub-segments grow
+  // optically thick: there, the entries that differ by more are the fast table's exact
+  // composite of the cells (the old one's error).
+  for (double d : {0.45, 0.9, 2.0}) {
+    BakeParams p;
+    p.step = d;
+    p.threshold = 32;
+    std::vector<double> T = summed_integrals(spike_tf(), p);
+    std::vector<Rgba> fast = full_table(T.data(), 256), old = old_full_table(T, 256);
+    if (d < 1) {
+      EXPECT_LT(max_diff(fast, old), 1e-5) << "d " << d;
+    }
+    int checked = 0;
+    for (int f = 0; f < 256; ++f)
+      for (int b = 0; b < 256; ++b) {
+        Rgba v = at(fast, 256, f, b), o = at(old, 256, f, b);
+        for (int ch = 0; ch < 4; ++ch)
+          if (std::abs(channel(v, ch) - channel(o, ch)) > 1e-5 && checked < 50) {
+            ++checked;
+            EXPECT_NEAR(channel(v, ch), channel(composite_cells(T, 256, f, b, false), ch), 1e-6) << f << " " << b;
+          }
+      }
+  }
+}
+
+TEST(FullTable, IsTheExactCompositeOfTheCells) {
   BakeParams p;
-  p.step = 0.5;
-  auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < 20; ++i) bake(spike_tf(), p);
-  double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / 20;
-  std::printf("summed + point table bake: %.1f us\n", us);
-  SUCCEED();
+  p.step = 0.9;
+  std::vector<double> T = summed_integrals(spike_tf(), p);
+  std::vector<Rgba> full = full_table(T.data(), 256), back = full_back_table(T.data(), 256);
+  for (int f = 0; f < 256; f += 13)
+    for (int b = 0; b < 256; b += 11) {
+      Rgba want = composite_cells(T, 256, f, b, false), wb = composite_cells(T, 256, f, b, true);
+      for (int ch = 0; ch < 4; ++ch) {
+        // Float rounding; the reference's 64 midpoint sub-steps per piece err by ~1e-5 in the
+        // back weight's product with the attenuation.
+        EXPECT_NEAR(channel(at(full, 256, f, b), ch), channel(want, ch), 1e-6) << f << " " << b << " " << ch;
+        EXPECT_NEAR(channel(at(back, 256, f, b), ch), channel(wb, ch), 3e-5) << f << " " << b << " " << ch;
+      }
+    }
+}
+
+TEST(FullTable, BakeBuildsItForEverySizeUpTo1024) {
+  BakeParams p;
+  p.step = 0.9;
+  p.full_table = true;
+  for (int n : {256, 1024}) {
+    p.size = n;
+    BakedTables t = bake(spike_tf(), p);
+    ASSERT_EQ(t.full.size(), size_t(n) * size_t(n));
+    std::vector<double> T = summed_integrals(spike_tf(), p);
+    EXPECT_EQ(max_diff(t.full, full_table(T.data(), n)), 0.0);
+    // Entries 341 and 682 of 1024 hold the data values 85 and 170, entries 85 and 170 of 256:
+    // the same segment, resolved 4x finer.
+    if (n == 1024) {
+      BakeParams q = p;
+      q.size = 256;
+      BakedTables s = bake(spike_tf(), q);
+      for (auto [f, b] : {std::pair{85, 170}, {170, 85}, {60, 255}}) {
+        Rgba big = at(t.full, 1024, f * 1023 / 255, b * 1023 / 255), small = at(s.full, 256, f, b);
+        EXPECT_NEAR(big.a, small.a, 1e-3) << f << " " << b;
+        EXPECT_NEAR(big.r, small.r, 1e-3) << f << " " << b;
+      }
+    }
+  }
+  p.size = 4096;
+  EXPECT_THROW(bake(spike_tf(), p), Error);
+}
+
+TEST(FullTable, ConstantTfIsTheClosedForm) {
+  // c (1 - e^{-tau d}) everywhere; back-weighted c (1 - e^{-x} (1 + x)) / x with x = tau d.
+  for (double d : {0.3, 0.9, 4.0}) {
+    BakeParams p;
+    p.step = d;
+    std::vector<double> T = summed_integrals(test::constant_tf(0.4, 1, 0.5, 0.25), p);
+    std::vector<Rgba> full = full_table(T.data(), 256), back = full_back_table(T.data(), 256);
+    double x = -std::log(0.6) * d, alpha = 1 - std::exp(-x), q = (1 - std::exp(-x) * (1 + x)) / x;
+    for (int f = 0; f < 256; f += 3)
+      for (int b = 0; b < 256; b += 7) {
+        Rgba v = at(full, 256, f, b), w = at(back, 256, f, b);
+        ASSERT_NEAR(v.a, alpha, 1e-6) << f << " " << b;
+        ASSERT_NEAR(v.r, alpha, 1e-6) << f << " " << b;
+        ASSERT_NEAR(v.b, 0.25 * alpha, 1e-6) << f << " " << b;
+        ASSERT_NEAR(w.a, q, 1e-6) << f << " " << b;
+        ASSERT_NEAR(w.g, 0.5 * q, 1e-6) << f << " " << b;
+      }
+  }
+}
+
+TEST(FullTable, LinearTauSegmentIsTheClosedForm) {
+  // tau(s) = slope s and a constant colour: alpha = 1 - exp(-d slope (s_f + s_b) / 2) exactly
+  // (the summed table integrates a linear tau exactly), colour = c alpha.
+  TransferFunction tf;
+  tf.opacity = {{0, 0}, {255, 0.9}};
+  tf.color = {{0, 0.2, 0.6, 1}, {255, 0.2, 0.6, 1}};
+  BakeParams p;
+  p.step = 2.0;
+  std::vector<double> T = summed_integrals(tf, p);
+  std::vector<Rgba> full = full_table(T.data(), 256);
+  double slope = -std::log(0.1) / 255;
+  for (int f = 0; f < 256; f += 5)
+    for (int b = 0; b < 256; b += 3) {
+      if (f == b) continue;  // the diagonal takes the cell to its right (the kernel's limit)
+      double alpha = 1 - std::exp(-p.step * slope * (f + b) / 2.0);
+      Rgba v = at(full, 256, f, b);
+      ASSERT_NEAR(v.a, alpha, 1e-6) << f << " " << b;
+      ASSERT_NEAR(v.g, 0.6 * alpha, 1e-6) << f << " " << b;
+    }
+}
+
+TEST(FullTable, LinearColourSegmentIsTheClosedFormWithinTheCellAverage) {
+  // Constant tau, colour c(s) = g s: along the segment s = s_f + (s_b - s_f) x / d, so
+  //   C = c(s_f) (1 - e^{-tau d}) + g (s_b - s_f) (1 - e^{-tau d} (1 + tau d)) / (tau d).
+  // The table takes each cell's mean colour over the piece of d / n it covers, which weights
+  // the front of the piece too little: at most g tau d / (12 n) per unit of alpha.
+  TransferFunction tf;
+  tf.opacity = {{0, 0.3}, {255, 0.3}};
+  tf.color = {{0, 0, 0, 0}, {255, 1, 0.5, 0}};
+  const double g = 1.0 / 255;
+  for (double d : {0.9, 3.0}) {
+    BakeParams p;
+    p.step = d;
+    std::vector<double> T = summed_integrals(tf, p);
+    std::vector<Rgba> full = full_table(T.data(), 256);
+    double x = -std::log(0.7) * d, alpha = 1 - std::exp(-x), q = (1 - std::exp(-x) * (1 + x)) / x;
+    for (int f = 0; f < 256; f += 7)
+      for (int b = 0; b < 256; b += 5) {
+        if (f == b) continue;
+        int n = std::abs(b - f);
+        double want = g * f * alpha + g * (b - f) * q;
+        double tol = g * x / (12.0 * n) + 1e-6;
+        Rgba v = at(full, 256, f, b);
+        ASSERT_NEAR(v.r, want, tol) << f << " " << b;
+        ASSERT_NEAR(v.g, 0.5 * want, tol) << f << " " << b;
+      }
+  }
+}
+
+// The continuous TF integrated along the segment from s_f to s_b (length d) with fine steps:
+// {C, alpha} with self-attenuation, independent of any table.
+Rgba direct_integral(const TransferFunction& tf, double sf, double sb, double d) {
+  const int steps = 4000;
+  double C[3] = {0, 0, 0}, trans = 1, h = d / steps;
+  for (int k = 0; k < steps; ++k) {
+    double s = sf + (sb - sf) * (k + 0.5) / steps;
+    double a = -std::expm1(-tf.tau(s) * h);
+    auto c = tf.rgb(s);
+    for (int q = 0; q < 3; ++q) C[q] += trans * c[size_t(q)] * a;
+    trans *= 1 - a;
+  }
+  return {float(C[0]), float(C[1]), float(C[2]), float(1 - trans)};
+}
+
+TEST(FullTable, OffTheDiagonalMatchesADirectIntegral) {
+  // The spike TF (a tent 16 wide at 60 beside ramps), d = 0.9 and 2: every entry at least 4
+  // apart against the direct integral of the continuous TF. The table's model (each cell's
+  // average, exact in tau) differs from the continuous TF only inside cells, by the variation
+  // of colour and tau across one entry: measured 4e-5 at most here.
+  for (double d : {0.9, 2.0}) {
+    BakeParams p;
+    p.step = d;
+    std::vector<double> T = summed_integrals(spike_tf(), p);
+    std::vector<Rgba> full = full_table(T.data(), 256);
+    for (int f = 2; f < 256; f += 23)
+      for (int b = 1; b < 256; b += 17) {
+        if (std::abs(b - f) < 4) continue;
+        Rgba want = direct_integral(spike_tf(), f, b, d), got = at(full, 256, f, b);
+        for (int ch = 0; ch < 4; ++ch)
+          EXPECT_NEAR(channel(got, ch), channel(want, ch), 2e-4) << f << " " << b << " ch " << ch << " d " << d;
+      }
+  }
 }
 
 // [SECTION] Segment classification limits

@@ -107,7 +107,7 @@ expect_fail() {  # expect_fail FRAGMENT ARGS...
   [ "$(printf '%s\n' "$msg" | wc -l)" -eq 1 ] || fail "more than one line for $*: $msg"
   case "$msg" in "tauview: "*"$frag"*) echo "  $msg" ;; *) fail "unclear message for $*: $msg" ;; esac
 }
-expect_fail "preint-full needs a table size of 256" builtin:ramp "${common[@]}" --method preint-full --table-size 1024 \
+expect_fail "preint-full needs a table size of 256 or 1024" builtin:ramp "${common[@]}" --method preint-full --table-size 4096 \
   --screenshot x.png
 expect_fail "no such file" /nonexistent/v.raw --dims 4,4,4 "${common[@]}" --screenshot x.png
 expect_fail "--range" builtin:ramp "${common[@]}" --range 9,3 --screenshot x.png
