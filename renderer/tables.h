@@ -46,6 +46,7 @@ struct BakeParams {
   DataWindow window;
   bool full_table = false;           // build the 2D self-attenuating table (preint-full)
   bool full_back_table = false;      // and its back-weighted companion (full_back, for lighting)
+  bool moments = false;              // build the first-moment table (shading: lighting.h)
 };
 
 struct BakedTables {
@@ -82,6 +83,10 @@ struct BakedTables {
   //   S_lit = S_f (alpha - alpha_back) + S_b alpha_back.
   // Same memory as `full`; a constant I gives back `full` exactly.
   std::vector<Rgba> full_back;
+  // Shading (interpolated pre-integrated lighting, Lum et al. 2004): the first moment of the
+  // summed table, {M_r, M_g, M_b, M_T}(u) = d * integral_0^u s {c tau, tau}(s) ds, with the
+  // threshold's zeros as in `summed`. Empty unless BakeParams::moments.
+  std::vector<Rgba> moment;
   // cell_prefix[i] = number of cells [j, j+1], j < i, on which any table is non-zero; an ESS
   // value range [a, b] is empty when no cell it reads is non-zero.
   std::vector<uint32_t> cell_prefix;
@@ -94,7 +99,9 @@ struct BakedTables {
 
 // Throws Error when the size is not 256/1024/4096, the step not positive, or the window empty.
 BakedTables bake(const TransferFunction& tf, const BakeParams& p);
-// bake() plus the storage-to-table map of this volume.
+// Fills t.moment for t (built by bake() from the same tf and p).
+void bake_moments(const TransferFunction& tf, const BakeParams& p, BakedTables& t);
+// bake() plus the storage-to-table map of this volume (and the moments when p.moments).
 BakedTables bake_for(const TransferFunction& tf, const BakeParams& p, const Volume& v);
 
 // [SECTION] preint-full's 2D tables (tables_full.cpp)
