@@ -189,9 +189,12 @@ inline float sample_k(const KernelContext& c, const RaySetup& r, int k) {
 
 // [SECTION] Segment classification (scalar reference)
 
-// Below this |s_max - s_min| (in table entries) the segment takes the limit of eq. (1)/(2): the
-// slope of the summed table at the midpoint. Float rounding of T, divided by a tiny difference,
-// would otherwise dominate.
+// Below this |s_max - s_min| (in table entries) the segment takes the limit of eq. (1)/(2),
+// computed from the slopes of the summed table's cells instead of a difference of T: the slope
+// of the cell both ends lie in, or, when the segment straddles an entry, the two cells' slopes
+// weighted by the parts of the segment in each (what eq. (1) gives exactly for the piecewise
+// linear T, so the two branches meet at the cut-off). Float rounding of T, divided by a tiny
+// difference, would otherwise dominate.
 inline constexpr float kMinDelta = 1.0f / 16.0f;
 
 // Linear interpolation in a table at coordinate u in [0, size-1].
@@ -207,11 +210,15 @@ inline Rgba table_lerp(const Rgba* t, int size, float u) {
 inline Rgba preint_average(const Rgba* summed, int size, float smin, float smax) {
   float delta = smax - smin;
   if (delta < kMinDelta) {
-    float mid = (smax + smin) * 0.5f;
-    int i = std::min(int(mid), size - 2);
-    const Rgba& a = summed[i];
-    const Rgba& b = summed[i + 1];
-    return {b.r - a.r, b.g - a.g, b.b - a.b, b.a - a.a};
+    int ilo = std::min(int(smin), size - 2), ihi = std::min(int(smax), size - 2);
+    const Rgba &a = summed[ilo], &b = summed[ilo + 1];
+    Rgba lo = {b.r - a.r, b.g - a.g, b.b - a.b, b.a - a.a};
+    if (ihi == ilo) return lo;
+    const Rgba &c = summed[ihi], &e = summed[ihi + 1];
+    Rgba hi = {e.r - c.r, e.g - c.g, e.b - c.b, e.a - c.a};
+    // The share of the segment above the entry ihi, in [0, 1].
+    float w = std::min((smax - float(ihi)) / delta, 1.0f);
+    return {lo.r + (hi.r - lo.r) * w, lo.g + (hi.g - lo.g) * w, lo.b + (hi.b - lo.b) * w, lo.a + (hi.a - lo.a) * w};
   }
   Rgba hi = table_lerp(summed, size, smax), lo = table_lerp(summed, size, smin);
   float inv = 1.0f / delta;

@@ -397,12 +397,49 @@ TEST(Segment, EqualEndpointsTakeTheLimitNotADivisionByZero) {
     EXPECT_TRUE(std::isfinite(out.a) && std::isfinite(out.r)) << method_name(m);
     double want = m == Method::preint_simple ? x : 1 - std::exp(-x);
     EXPECT_NEAR(out.a, want, m == Method::preint ? 0.003 : 1e-5) << method_name(m);
-    // A tiny difference gives the same answer as equal endpoints (continuity at the limit).
+    // A tiny difference gives the same answer as equal endpoints.
     Rgba near;
     classify_segment(c, m, 100.0f, 100.001f, 1.0f, near);
     EXPECT_NEAR(near.a, out.a, 1e-5);
     // Colour without self-attenuation: K difference / s difference = c tau d.
     EXPECT_NEAR(out.r, 1.0 * x, 1e-5);
+  }
+}
+
+TEST(Segment, StraddlingAnEntryIsContinuousAcrossTheLimitCutOff) {
+  // A TF whose tau and colour change at entry 100 (cells 99 and 100 differ by 3x in tau): a
+  // segment straddling 100 with |s_max - s_min| just below kMinDelta takes the limit branch,
+  // just above it eq. (1)/(2). Both must give the exact average of the piecewise-linear summed
+  // table, (D_99 (100 - s_min) + D_100 (s_max - 100)) / delta (D a cell's slope), so the two
+  // branches meet. Tolerance: eq. (1)'s float rounding at the cut-off, |T| 2^-24 / kMinDelta
+  // (about 1.3e-5 here); the limit branch alone is exact to float rounding.
+  TransferFunction tf;
+  tf.opacity = {{0, 0}, {99, 0.3}, {100, 0.6}, {101, 0.1}, {255, 0.2}};
+  tf.color = {{0, 0, 0, 1}, {100, 1, 0, 0}, {101, 0, 1, 0}, {255, 0, 0, 1}};
+  BakeParams p;
+  p.step = 0.9;
+  BakedTables t = bake(tf, p);
+  KernelContext c = context_for(t);
+  auto slope = [&](int i, int ch) { return double(channel(t.summed[size_t(i) + 1], ch)) - channel(t.summed[size_t(i)], ch); };
+  for (Method m : {Method::preint_exact, Method::preint_simple, Method::preint}) {
+    for (double share : {0.1, 0.5, 0.9}) {   // the part of the segment above the entry
+      for (double delta : {kMinDelta * (1 - 1e-3), kMinDelta * (1 + 1e-3)}) {
+        float smin = float(100 - (1 - share) * delta), smax = float(100 + share * delta);
+        double dd = double(smax) - double(smin), above = double(smax) - 100;
+        for (bool flip : {false, true}) {
+          Rgba out;
+          ASSERT_TRUE(classify_segment(c, m, flip ? smax : smin, flip ? smin : smax, 1.0f, out));
+          for (int ch = 0; ch < 3; ++ch) {
+            double want = (slope(99, ch) * (dd - above) + slope(100, ch) * above) / dd;
+            EXPECT_NEAR(channel(out, ch), want, 2e-5) << method_name(m) << " share " << share << " delta " << delta << " ch " << ch;
+          }
+          if (m == Method::preint_exact) {
+            double x = (slope(99, 3) * (dd - above) + slope(100, 3) * above) / dd;
+            EXPECT_NEAR(out.a, 1 - std::exp(-x), 2e-5) << "share " << share << " delta " << delta;
+          }
+        }
+      }
+    }
   }
 }
 

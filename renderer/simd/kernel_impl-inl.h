@@ -160,19 +160,21 @@ __attribute__((always_inline)) inline void summed_read_v(const float* summed, I 
 
 // preint_average() of kernel.h from the reads of both ends (p: previous sample, c: current): the same
 // floats, since s_max's and s_min's lerps are these reads, and for s_max - s_min < kMinDelta the
-// midpoint's cell is the cell of one of the two ends (truncation is monotonic and the ends lie
-// less than one apart).
+// limit needs only the slopes of the two ends' cells (D).
 inline void preint_pair_v(const SummedRead& p, const SummedRead& c, F s_prev, F s, I size2, F e[4]) {
   const F smax = vmax(s_prev, s), smin = vmin(s_prev, s);
   const F delta = smax - smin;
   const M small = delta < fset(kMinDelta);
-  const I imid = imin(trunc_i((smax + smin) * fset(0.5f)), size2), icur = imin(trunc_i(s), size2);
-  const M mid_in_cur = (imid <= icur) & (icur <= imid);
+  const I ilo = imin(trunc_i(smin), size2), ihi = imin(trunc_i(smax), size2);
+  const M same = (ilo <= ihi) & (ihi <= ilo);
   const M cur_hi = s >= s_prev;
   const F inv = fset(1.0f) / delta;
+  // The limit's share of the upper cell (lanes in one cell, delta possibly 0, take D alone).
+  const F w = vmin((smax - to_f(ihi)) / delta, fset(1.0f));
   for (int ch = 0; ch < 4; ++ch) {
     const F hi = sel(cur_hi, c.T[ch], p.T[ch]), lo = sel(cur_hi, p.T[ch], c.T[ch]);
-    e[ch] = sel(small, sel(mid_in_cur, c.D[ch], p.D[ch]), (hi - lo) * inv);
+    const F dhi = sel(cur_hi, c.D[ch], p.D[ch]), dlo = sel(cur_hi, p.D[ch], c.D[ch]);
+    e[ch] = sel(small, sel(same, dlo, dlo + (dhi - dlo) * w), (hi - lo) * inv);
   }
 }
 
