@@ -8,8 +8,10 @@
 #include <atomic>
 #include <cstring>
 #include <mutex>
+#include <thread>
 #include <vector>
 
+#include "frame_pool.h"
 #include "refinement.h"
 #include "render_loop.h"
 #include "scene_builder.h"
@@ -273,4 +275,23 @@ TEST(RenderLoop, ErrorsArePublishedAndShutdownMidRefinementIsClean) {
     loop.set_view(v);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }  // destroyed while refining: cancels at the next tile and joins
+}
+
+TEST(FramePool, ReusesAFrameOnceItsLastReaderDropsIt) {
+  FramePool pool;
+  std::shared_ptr<Frame> a = pool.acquire(32, 16);
+  const Frame* first = a.get();
+  std::shared_ptr<const Frame> reader = a;  // published: the UI holds it
+  a.reset();
+  std::shared_ptr<Frame> b = pool.acquire(32, 16);
+  EXPECT_NE(b.get(), first) << "a frame still read must not be rendered into";
+  reader.reset();
+  EXPECT_EQ(pool.free_count(), 1u);
+  std::shared_ptr<Frame> c = pool.acquire(30, 16);
+  EXPECT_EQ(c.get(), first);
+  EXPECT_EQ(c->width, 30);
+  EXPECT_EQ(c->rgba.size(), size_t(30 * 16 * 4));
+  // A frame released on another thread comes back too.
+  std::thread([f = std::move(c)]() mutable { f.reset(); }).join();
+  EXPECT_EQ(pool.free_count(), 1u);
 }

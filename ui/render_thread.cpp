@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "error.h"
+#include "frame_pool.h"
 
 namespace tauview::ui {
 
@@ -49,6 +50,9 @@ bool RenderThread::wait_idle(double timeout_s) const {
 void RenderThread::run() {
   std::unique_ptr<Renderer> renderer;
   int renderer_threads = -1;
+  // Frames come back to the pool when the UI drops them: no allocation and zero-fill of a new
+  // frame per render (the renderer writes every pixel).
+  FramePool pool;
   for (;;) {
     RenderRequest req;
     uint64_t gen;
@@ -67,7 +71,9 @@ void RenderThread::run() {
       renderer = std::make_unique<Renderer>(req.options.threads);
       renderer_threads = req.options.threads;
     }
-    auto frame = std::make_shared<Frame>();
+    const int w = req.options.width, h = req.options.height;
+    const bool sane = w > 0 && h > 0 && w <= 16384 && h <= 16384 && req.options.lattice_stride == 1;
+    std::shared_ptr<Frame> frame = sane ? pool.acquire(w, h) : std::make_shared<Frame>();  // else render() throws
     CancelToken cancel{&generation_, gen};
     RenderStats stats;
     std::string error;
