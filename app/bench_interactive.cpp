@@ -241,6 +241,7 @@ void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<D
     if (last >= 0) times.push_back(f.publish_t_ms - last);
     last = f.publish_t_ms;
     scales.push_back(f.scale);
+    out.step_max = std::max(out.step_max, f.step_factor);
     if (f.input_t_ms >= 0) latencies.push_back(f.publish_t_ms - f.input_t_ms);
     shown.push_back(&f);
   }
@@ -263,12 +264,16 @@ void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<D
   std::vector<double> psnr;
   const size_t governed = size_t(out.frames), pick = size_t(std::max(2, c.psnr_frames));
   std::vector<const DisplayFrame*> compared;
+  // (each comparison costs a full render: the governed frames sampled, the refinement images
+  // all when few, else the first two and the last)
   if (governed <= pick) {
-    compared = shown;
+    compared.assign(shown.begin(), shown.begin() + std::ptrdiff_t(governed));
   } else {
     for (size_t j = 0; j < pick; ++j) compared.push_back(shown[j * (governed - 1) / (pick - 1)]);
-    compared.insert(compared.end(), shown.begin() + std::ptrdiff_t(governed), shown.end());
   }
+  const size_t refined = shown.size() - governed;
+  for (size_t j = 0; j < refined; ++j)
+    if (refined <= 3 || j < 2 || j + 1 == refined) compared.push_back(shown[governed + j]);
   for (const DisplayFrame* fp : compared) {
     const DisplayFrame& f = *fp;
     if (f.tag == 0 || f.tag > views.size()) continue;
@@ -346,6 +351,7 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       InteractiveResult r = result("orbit");
       analyse(c, renderer, rec.take(), views, begin, release, r);
       results.push_back(r);
+      logf(c, format_interactive_text({r}));
     }
     {  // tf-drag: a control point dragged for 2 s; each event rebuilds the tables
       std::vector<ViewState> views;
@@ -359,6 +365,7 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       InteractiveResult r = result("tf-drag");
       analyse(c, renderer, rec.take(), views, begin, release, r);
       results.push_back(r);
+      logf(c, format_interactive_text({r}));
     }
     {  // interrupt: a refinement in flight, then a drag
       std::vector<ViewState> views;
@@ -389,6 +396,7 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
         }
       if (!in_flight) logf(c, iv.name + ": the refinement ended before the drag: no cancel to measure");
       results.push_back(r);
+      logf(c, format_interactive_text({r}));
     }
     logf(c, iv.name + " (" + p.tf_desc + ", " + layout_name(p.layout) + ") done");
   }
@@ -437,15 +445,15 @@ std::string format_interactive_text(const std::vector<InteractiveResult>& rs) {
   };
   o << "interactive (the viewer's render loop, no window)\n";
   o << "| volume | TF | scenario | fps | frame ms p50/p95/p99 | scale min/med | latency ms p50/p95 | first refined ms | "
-       "full quality ms | identical | PSNR dB | cancel ms | one full frame ms |\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "full quality ms | identical | PSNR dB | cancel ms | one full frame ms | step max |\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const InteractiveResult& r : rs) {
     o << "| " << r.volume << " (" << r.layout << ") | " << r.tf << " | " << r.scenario << " | " << f(r.fps_median)
       << " | " << f(r.frame_ms_p50) << "/" << f(r.frame_ms_p95) << "/" << f(r.frame_ms_p99) << " | "
       << f(r.scale_min, "%.2f") << "/" << f(r.scale_median, "%.2f") << " | " << f(r.latency_ms_p50) << "/"
       << f(r.latency_ms_p95) << " | " << f(r.first_refined_ms) << " | " << f(r.full_quality_ms) << " | "
       << (r.final_identical ? (*r.final_identical ? "yes" : "NO") : "-") << " | " << f(r.psnr_median) << " | "
-      << f(r.cancel_ms) << " | " << f(r.full_ms) << " |\n";
+      << f(r.cancel_ms) << " | " << f(r.full_ms) << " | " << f(r.step_max, "%.2f") << " |\n";
   }
   o << "size " << (rs.empty() ? 0 : rs[0].size[0]) << "x" << (rs.empty() ? 0 : rs[0].size[1])
     << "; fps and frame times are display intervals of the governed frames during the interaction\n";

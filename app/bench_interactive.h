@@ -34,7 +34,7 @@ struct InteractiveConfig {
   double target_fps = 30;
   double orbit_s = 2, orbit_deg = 180, drag_s = 2, interrupt_s = 0.5, event_hz = 120;
   double step = 0.5;             // the viewer's default sample distance
-  int psnr_frames = 8;           // shown frames per scenario compared with a full render
+  int psnr_frames = 4;           // governed frames per scenario compared with a full render
   std::optional<std::string> shared_dir;
   std::FILE* log = stderr;
 };
@@ -50,6 +50,7 @@ struct InteractiveResult {
   std::optional<bool> final_identical;
   std::optional<double> psnr_median, cancel_ms;
   int frames = 0;       // interactive frames shown
+  double step_max = 1;  // the largest sample-distance factor the governor used
   double full_ms = 0;   // one full render of the final view, by the loop's renderer, for scale
 };
 

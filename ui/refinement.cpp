@@ -15,7 +15,11 @@ double chunk_pixels(const LatticeChunk& c, int w, int h) { return double(c.width
 void add_split(std::vector<LatticeChunk>& out, const LatticeChunk& c, int w, int h, const CostModel& cost,
                double chunk_ms) {
   if (chunk_pixels(c, w, h) <= 0) return;
-  if (cost.ready() && c.stride * 2 <= kMaxLatticeStride && cost.predict(chunk_pixels(c, w, h)) > chunk_ms) {
+  // Split while over budget, but never into pieces whose fixed cost (ESS coverage, waking the
+  // workers) would dominate: more chunks would then only make the whole refinement slower.
+  const double px = chunk_pixels(c, w, h);
+  if (cost.ready() && c.stride * 2 <= kMaxLatticeStride && cost.predict(px) > chunk_ms &&
+      cost.per_pixel_ms() * px / 4 > 3 * cost.fixed_ms()) {
     const int s = c.stride;
     for (int dy : {0, s})
       for (int dx : {0, s}) add_split(out, {2 * s, c.x + dx, c.y + dy}, w, h, cost, chunk_ms);
@@ -29,7 +33,8 @@ void add_split(std::vector<LatticeChunk>& out, const LatticeChunk& c, int w, int
 std::vector<LatticeChunk> plan_refinement(int w, int h, const CostModel& cost, double chunk_ms) {
   std::vector<LatticeChunk> plan;
   int first = 4;
-  while (cost.ready() && first < kMaxLatticeStride && cost.predict(chunk_pixels({first, 0, 0}, w, h)) > chunk_ms)
+  while (cost.ready() && first < kMaxLatticeStride && cost.predict(chunk_pixels({first, 0, 0}, w, h)) > chunk_ms &&
+         cost.per_pixel_ms() * chunk_pixels({first, 0, 0}, w, h) / 4 > 3 * cost.fixed_ms())
     first *= 2;
   plan.push_back({first, 0, 0});
   for (int g = first / 2; g >= 1; g /= 2)

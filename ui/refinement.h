@@ -6,7 +6,7 @@
 // would take longer than a chunk) first, then for each finer grid g = S/2 .. 1 the three
 // lattices of stride 2g at offsets (g, 0), (0, g), (g, g) that complete it. A lattice the cost
 // model predicts over the chunk budget is split into its four sub-lattices of twice the stride
-// (again while needed, up to stride 32), so that a new image can be shown every chunk.
+// (again while needed, up to stride 8, and not below a size whose fixed cost would dominate), so that a new image can be shown every chunk.
 //
 // The shown image: every cast pixel exactly, the others bilinear from the finest grid that is
 // complete (so each image has at least the exact pixels of the one before, and never a coarser
@@ -29,7 +29,7 @@ struct LatticeChunk {
   int height(int h) const { return y < h ? (h - y + stride - 1) / stride : 0; }
 };
 
-inline constexpr int kMaxLatticeStride = 32;
+inline constexpr int kMaxLatticeStride = 8;  // at most 64 chunks of the finest grid
 
 // The chunks for a w x h image. cost: the model of the frames so far (not ready: the plain
 // stride 4 / 2 / 1 plan); chunk_ms: the budget per chunk; step_factor as in the model.
@@ -57,12 +57,12 @@ class RefineImage {
   int height() const { return h_; }
 
  private:
-  static constexpr int kGrids[] = {32, 16, 8, 4, 2, 1};
+  static constexpr int kGrids[] = {8, 4, 2, 1};
   int w_ = 0, h_ = 0;
   std::shared_ptr<Frame> image_;
   std::vector<uint8_t> cast_;  // per pixel: 1 when cast
   size_t exact_ = 0;
-  size_t grid_cast_[6] = {}, grid_total_[6] = {};
+  size_t grid_cast_[4] = {}, grid_total_[4] = {};
 };
 
 }  // namespace tauview::ui
