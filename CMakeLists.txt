@@ -5,6 +5,7 @@ project(tauview VERSION 0.1.0 LANGUAGES C CXX)
 option(TAUVIEW_BUILD_UI "Build the interactive viewer (GLFW, OpenGL, Dear ImGui)" ON)
 option(TAUVIEW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TAUVIEW_WERROR "Treat warnings as errors (CI)" OFF)
+option(TAUVIEW_PARAVIEW "Build the ParaView plugin (paraview/; needs scripts/setup.d/paraview.list)" OFF)
 set(TAUVIEW_SANITIZER "" CACHE STRING "Sanitizer build: address (ASan+UBSan), thread, or empty")
 set_property(CACHE TAUVIEW_SANITIZER PROPERTY STRINGS "" address thread)
 
@@ -52,6 +53,9 @@ endif()
 # ui/ always: its GL-free viewer model (render thread) is tested in the TSan pass without the UI.
 add_subdirectory(ui)
 add_subdirectory(app)
+if(TAUVIEW_PARAVIEW)
+  add_subdirectory(paraview)
+endif()
 
 if(TAUVIEW_BUILD_TESTS)
   enable_testing()

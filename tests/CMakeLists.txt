@@ -46,3 +46,5 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)
 # The camera's matrix input and distributed pieces (the ParaView plugin's renderer side).
 tauview_test(camera_matrix_test SOURCES camera_matrix_test.cpp LABELS render)
 tauview_test(piece_test SOURCES piece_test.cpp LABELS render)
+# The ParaView plugin's tests (only with TAUVIEW_PARAVIEW=ON).
+include(${CMAKE_CURRENT_SOURCE_DIR}/paraview/paraview.cmake)

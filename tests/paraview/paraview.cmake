@@ -1,0 +1,35 @@
+# The ParaView plugin's tests (TAUVIEW_PARAVIEW=ON), label `paraview`: pvbatch under a private
+# Xvfb (tests/paraview/xvfb.sh), one rank against `tauview render`, two ranks against one.
+if(NOT TAUVIEW_PARAVIEW)
+  return()
+endif()
+find_program(TAUVIEW_PVBATCH pvbatch REQUIRED)
+find_program(TAUVIEW_MPIRUN mpirun REQUIRED)
+set(pv_dir ${CMAKE_CURRENT_SOURCE_DIR}/paraview)
+set(pv_out ${CMAKE_CURRENT_BINARY_DIR}/paraview_out)
+file(MAKE_DIRECTORY ${pv_out})
+set(pv_plugin $<TARGET_FILE:TauviewVolume>)
+set(pv_data ${PROJECT_SOURCE_DIR}/../shared/data/neghip_64x64x64_uint8.raw)
+set(pv_tf ${PROJECT_SOURCE_DIR}/../shared/tf/table1.json)
+set(pv_methods standard,preint,preint-simple,preint-exact,preint-full,reference)
+set(pv_common --plugin ${pv_plugin} --raw ${pv_data} --dims 64,64,64 --tf ${pv_tf} --methods ${pv_methods})
+
+# One rank: every method against `tauview render` of the same camera and TF, RMSE <= 1/255.
+add_test(NAME paraview_one_rank
+  COMMAND ${pv_dir}/xvfb.sh ${TAUVIEW_PVBATCH} ${pv_dir}/pv_render.py ${pv_common}
+          --out ${pv_out}/one --tauview $<TARGET_FILE:tauview> --rmse 1.0)
+# Two ranks (the volume split at z = 31, an oblique camera through the split): every method
+# against the one-rank images, mean <= 0.5/255 and p99 <= 2/255; the log must show ordered
+# compositing and two different extents (tests/paraview/mpi_test.sh).
+add_test(NAME paraview_two_ranks
+  COMMAND ${pv_dir}/mpi_test.sh 2 ${TAUVIEW_MPIRUN} ${TAUVIEW_PVBATCH} ${pv_dir}/pv_render.py ${pv_common}
+          --out ${pv_out}/two --compare ${pv_out}/one)
+# Four ranks are not in the suite: on this 2-core VM, 4 oversubscribed pvbatch ranks on one Xvfb
+# usually report "remote rendering not available" and hang (docs/paraview.md).
+set_tests_properties(paraview_two_ranks PROPERTIES DEPENDS paraview_one_rank)
+set_tests_properties(paraview_one_rank paraview_two_ranks PROPERTIES LABELS "paraview" TIMEOUT 300
+  # Both start an Xvfb and ParaView's engines: on 2 cores they run one at a time.
+  RUN_SERIAL TRUE)
+if(NOT EXISTS ${pv_data})
+  set_tests_properties(paraview_one_rank paraview_two_ranks PROPERTIES DISABLED TRUE)
+endif()

@@ -1,0 +1,201 @@
+"""Renders a volume with the tauview Volume representation in pvbatch (any number of MPI ranks)
+and checks the images: against `tauview render` of the same camera and TF, and against images
+of another run (one rank). Exit status 1 when a check fails.
+
+pvbatch pv_render.py --plugin TauviewVolume.so --raw FILE --dims X,Y,Z --tf TF.json
+        --out PREFIX [--methods preint,standard] [--tauview BIN] [--compare PREFIX]
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+from paraview.simple import *  # noqa: F401,F403 (pvbatch's API)
+from paraview import servermanager
+import vtk
+
+METHODS = ["standard", "preint", "preint-simple", "preint-exact", "preint-full", "reference"]
+
+
+def parse():
+    p = argparse.ArgumentParser()
+    p.add_argument("--plugin", required=True)
+    p.add_argument("--raw", help="a uint8 raw volume (else --wavelet)")
+    p.add_argument("--wavelet", help="ParaView's float32 Wavelet source over X,Y,Z points instead")
+    p.add_argument("--dims")
+    p.add_argument("--tf", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--methods", default="preint")
+    p.add_argument("--size", type=int, default=256)
+    p.add_argument("--azimuth", type=float, default=62.0)
+    p.add_argument("--elevation", type=float, default=24.0)
+    p.add_argument("--step", type=float, default=0.5)
+    p.add_argument("--threshold", type=float, default=0.0)
+    p.add_argument("--ortho", action="store_true")
+    p.add_argument("--no-ess", action="store_true")
+    p.add_argument("--min-pixels", type=int, default=100, help="fewest non-black pixels an image must have")
+    p.add_argument("--tauview")
+    p.add_argument("--compare")
+    p.add_argument("--rmse", type=float, default=1.0, help="max RMSE against tauview render, in 1/255")
+    p.add_argument("--mean", type=float, default=0.5, help="max mean difference against --compare, in 1/255")
+    p.add_argument("--p99", type=float, default=2.0, help="max 99th percentile against --compare, in 1/255")
+    return p.parse_args()
+
+
+def tauview_tf_samples(tf):
+    """The tauview TF at every integer data value: tau and colour linear between points."""
+    unit = tf.get("unit_distance", 1.0)
+    op = [(s, -math.log(1.0 - a) / unit) for s, a in tf["opacity"]]
+    col = tf["color"]
+
+    def lerp(points, s, k):
+        if s <= points[0][0]:
+            return points[0][k]
+        if s >= points[-1][0]:
+            return points[-1][k]
+        for (s0, *v0), (s1, *v1) in zip(points, points[1:]):
+            if s0 <= s <= s1:
+                f = (s - s0) / (s1 - s0)
+                return v0[k - 1] + f * (v1[k - 1] - v0[k - 1])
+        return points[-1][k]
+
+    out = []
+    for s in range(256):
+        tau = lerp(op, s, 1)
+        out.append((s, 1.0 - math.exp(-tau * unit), lerp(col, s, 1), lerp(col, s, 2), lerp(col, s, 3)))
+    return unit, out
+
+
+def read_png(path):
+    r = vtk.vtkPNGReader()
+    r.SetFileName(path)
+    r.Update()
+    img = r.GetOutput()
+    dims = img.GetDimensions()
+    arr = img.GetPointData().GetScalars()
+    comps = arr.GetNumberOfComponents()
+    data = bytes(memoryview(arr))
+    rgb = bytearray()
+    for i in range(dims[0] * dims[1]):
+        rgb += data[i * comps:i * comps + 3]
+    return dims[0], dims[1], bytes(rgb)
+
+
+def diff_stats(a, b):
+    """RMSE, mean and 99th percentile of the absolute per-channel difference, in 1/255."""
+    if a[0] != b[0] or a[1] != b[1]:
+        return None
+    d = [abs(x - y) for x, y in zip(a[2], b[2])]
+    n = len(d)
+    hist = [0] * 256
+    for x in d:
+        hist[x] += 1
+    acc, p99 = 0, 0
+    for v in range(256):
+        acc += hist[v]
+        if acc >= 0.99 * n:
+            p99 = v
+            break
+    return (math.sqrt(sum(x * x for x in d) / n), sum(d) / n, p99, max(d))
+
+
+def main():
+    args = parse()
+    LoadPlugin(args.plugin, ns=globals())
+    if args.raw:
+        nx, ny, nz = (int(v) for v in args.dims.split(","))
+        reader = ImageReader(FileNames=[args.raw])
+        reader.DataScalarType = "unsigned char"
+        reader.DataByteOrder = "LittleEndian"
+        reader.DataExtent = [0, nx - 1, 0, ny - 1, 0, nz - 1]
+        reader.FileDimensionality = 3
+        array = "ImageFile"
+    else:
+        nx, ny, nz = (int(v) for v in args.wavelet.split(","))
+        reader = Wavelet(WholeExtent=[0, nx - 1, 0, ny - 1, 0, nz - 1])
+        array = "RTData"
+
+    view = CreateView("RenderView")
+    view.ViewSize = [args.size, args.size]
+    view.OrientationAxesVisibility = 0
+    view.UseFXAA = 0  # ParaView's default anti-aliasing pass blurs every edge of the image
+    if hasattr(view, "UseColorPaletteForBackground"):
+        view.UseColorPaletteForBackground = 0
+    view.Background = [0, 0, 0]
+    rep = Show(reader, view)
+    rep.Representation = "tauview Volume"
+    ColorBy(rep, ("POINTS", array))
+    with open(args.tf) as f:
+        tf = json.load(f)
+    unit, samples = tauview_tf_samples(tf)
+    lut = GetColorTransferFunction(array)
+    lut.AutomaticRescaleRangeMode = "Never"
+    lut.ColorSpace = "RGB"
+    lut.Discretize = 0  # else GetColor answers from an 8-bit table
+    lut.RGBPoints = [v for s, a, r, g, b in samples for v in (s, r, g, b)]
+    pwf = GetOpacityTransferFunction(array)
+    pwf.Points = [v for s, a, r, g, b in samples for v in (s, a, 0.5, 0.0)]
+    rep.LookupTable = lut
+    rep.ScalarOpacityFunction = pwf
+    rep.ScalarOpacityUnitDistance = unit
+    rep.TauviewSampleDistance = args.step
+    rep.TauviewThreshold = args.threshold
+
+    # tauview's orbit camera: the box centre, fov 30, the bounding sphere tangent to the frustum.
+    c = [(nx - 1) / 2.0, (ny - 1) / 2.0, (nz - 1) / 2.0]
+    radius = 0.5 * math.sqrt((nx - 1) ** 2 + (ny - 1) ** 2 + (nz - 1) ** 2)
+    az, el = math.radians(args.azimuth), math.radians(args.elevation)
+    back = [math.sin(az) * math.cos(el), math.sin(el), math.cos(az) * math.cos(el)]
+    right = [math.cos(az), 0.0, -math.sin(az)]
+    up = [back[1] * right[2] - back[2] * right[1], back[2] * right[0] - back[0] * right[2],
+          back[0] * right[1] - back[1] * right[0]]
+    dist = radius / math.sin(math.radians(15))
+    view.CameraFocalPoint = c
+    view.CameraPosition = [c[i] + back[i] * dist for i in range(3)]
+    view.CameraViewUp = up
+    view.CameraViewAngle = 30
+    view.CameraParallelProjection = 1 if args.ortho else 0
+    view.CameraParallelScale = radius
+    rep.TauviewEmptySpaceSkipping = 0 if args.no_ess else 1
+
+    failed = []
+    ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+    for method in args.methods.split(","):
+        rep.TauviewMethod = method
+        Render(view)
+        out = "%s_%s.png" % (args.out, method)
+        SaveScreenshot(out, view, ImageResolution=[args.size, args.size], TransparentBackground=0)
+        img = read_png(out)
+        alpha_pixels = sum(1 for i in range(0, len(img[2]), 3) if img[2][i:i + 3] != b"\0\0\0")
+        print("ranks %d method %s: %d non-black pixels" % (ranks, method, alpha_pixels))
+        if alpha_pixels < args.min_pixels:
+            failed.append("%s: the image is (nearly) empty" % method)
+        if args.tauview:
+            ref = "%s_%s_tauview.png" % (args.out, method)
+            subprocess.run([args.tauview, "render", args.raw, "--dims", args.dims, "--type", "uint8",
+                            "--tf", args.tf, "--method", method, "--step", str(args.step),
+                            "--threshold", str(args.threshold), "--size", str(args.size),
+                            "--azimuth", str(args.azimuth), "--elevation", str(args.elevation),
+                            "--background", "0,0,0", "-o", ref] + (["--ortho"] if args.ortho else []) +
+                           (["--no-ess"] if args.no_ess else []), check=True)
+            st = diff_stats(img, read_png(ref))
+            print("  against tauview render: RMSE %.3f/255, mean %.3f/255, p99 %d/255, max %d/255" % st)
+            if st[0] > args.rmse:
+                failed.append("%s: RMSE %.3f/255 against tauview render (limit %.3f)" % (method, st[0], args.rmse))
+        if args.compare:
+            st = diff_stats(img, read_png("%s_%s.png" % (args.compare, method)))
+            print("  against %s: RMSE %.3f/255, mean %.3f/255, p99 %d/255, max %d/255" % ((args.compare,) + st))
+            if st[1] > args.mean or st[2] > args.p99:
+                failed.append("%s: mean %.3f/255, p99 %d/255 against the other run" % (method, st[1], st[2]))
+    for f in failed:
+        print("FAILED " + f)
+    print("%d passed, %d failed" % (len(args.methods.split(",")) - len(set(f.split(":")[0] for f in failed)),
+                                    len(set(f.split(":")[0] for f in failed))))
+    sys.stdout.flush()
+    # pvbatch's own shutdown of the satellite ranks hung with 4 ranks: leave at once.
+    os._exit(1 if failed else 0)
+
+
+main()
