@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
-  zlib1g-dev libgtest-dev libcli11-dev
+  zlib1g-dev libpng-dev libgtest-dev libcli11-dev
   libglfw3-dev libgl-dev libglm-dev libimgui-dev libosmesa6-dev
   xvfb xdotool imagemagick x11-utils
 )

@@ -28,7 +28,8 @@ tauview_test(render_test SOURCES render_test.cpp LABELS render threads)
 tauview_test(thread_pool_test SOURCES thread_pool_test.cpp LABELS unit threads)
 tauview_test(shading_test SOURCES shading_test.cpp LABELS render)
 tauview_test(render_alloc_test SOURCES render_alloc_test.cpp LABELS render)
-tauview_test(image_io_test SOURCES image_io_test.cpp LABELS unit)
+find_package(PNG REQUIRED)
+tauview_test(image_io_test SOURCES image_io_test.cpp LABELS unit LIBS PNG::PNG)
 tauview_test(cli_progress_test SOURCES cli_progress_test.cpp LABELS unit LIBS tauview_cli)
 
 # The command line, run as a user would.

@@ -1,9 +1,12 @@
 #include "image_io.h"
 
-#include <zlib.h>
+#include <png.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csetjmp>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -38,19 +41,6 @@ Image8 to_8bit(const ImageF& img) {
 
 namespace {
 
-void put32(std::vector<uint8_t>& b, uint32_t v) {
-  for (int s = 24; s >= 0; s -= 8) b.push_back(uint8_t(v >> s));
-}
-
-void chunk(std::vector<uint8_t>& out, const char* type, const uint8_t* data, size_t n) {
-  put32(out, uint32_t(n));
-  size_t start = out.size();
-  out.insert(out.end(), type, type + 4);
-  out.insert(out.end(), data, data + n);
-  uint32_t crc = uint32_t(crc32(0, out.data() + start, uInt(n + 4)));
-  put32(out, crc);
-}
-
 void write_file(const std::string& path, const void* data, size_t n) {
   std::ofstream f(path, std::ios::binary);
   if (!f) throw Error(path + ": cannot write file");
@@ -65,31 +55,32 @@ std::vector<uint8_t> read_file(const std::string& path) {
   return b;
 }
 
-uint32_t get32(const uint8_t* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
+// libpng's simplified API for writing: 8-bit RGB or RGBA as given, no conversion.
+struct PngImage {
+  png_image img{};
+  PngImage() { img.version = PNG_IMAGE_VERSION; }
+  ~PngImage() { png_image_free(&img); }
+  PngImage(const PngImage&) = delete;
+  PngImage& operator=(const PngImage&) = delete;
+};
 
 }  // namespace
 
 std::vector<uint8_t> encode_png(const Image8& img) {
-  TAUVIEW_CHECK(img.channels == 3 || img.channels == 4);
-  const size_t row = size_t(img.width) * img.channels;
-  std::vector<uint8_t> raw;
-  raw.reserve((row + 1) * img.height);
-  for (int y = 0; y < img.height; ++y) {
-    raw.push_back(0);  // filter: none
-    raw.insert(raw.end(), img.pixels.begin() + long(y * row), img.pixels.begin() + long((y + 1) * row));
-  }
-  uLongf zlen = compressBound(uLong(raw.size()));
-  std::vector<uint8_t> z(zlen);
-  if (compress2(z.data(), &zlen, raw.data(), uLong(raw.size()), 6) != Z_OK) throw Error("PNG compression failed");
-  z.resize(zlen);
-  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  std::vector<uint8_t> ihdr;
-  put32(ihdr, uint32_t(img.width));
-  put32(ihdr, uint32_t(img.height));
-  ihdr.insert(ihdr.end(), {8, uint8_t(img.channels == 4 ? 6 : 2), 0, 0, 0});
-  chunk(out, "IHDR", ihdr.data(), ihdr.size());
-  chunk(out, "IDAT", z.data(), z.size());
-  chunk(out, "IEND", nullptr, 0);
+  if (img.width < 1 || img.height < 1 || (img.channels != 3 && img.channels != 4) ||
+      img.pixels.size() != size_t(img.width) * size_t(img.height) * size_t(img.channels))
+    throw Error("encode_png: bad image");
+  PngImage p;
+  p.img.width = png_uint_32(img.width);
+  p.img.height = png_uint_32(img.height);
+  p.img.format = img.channels == 4 ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
+  png_alloc_size_t size = 0;
+  if (!png_image_write_get_memory_size(p.img, size, 0, img.pixels.data(), 0, nullptr))
+    throw Error(std::string("encode_png: ") + p.img.message);
+  std::vector<uint8_t> out(size);
+  if (!png_image_write_to_memory(&p.img, out.data(), &size, 0, img.pixels.data(), 0, nullptr))
+    throw Error(std::string("encode_png: ") + p.img.message);
+  out.resize(size);
   return out;
 }
 
@@ -98,67 +89,80 @@ void write_png(const std::string& path, const Image8& img) {
   write_file(path, b.data(), b.size());
 }
 
+namespace {
+
+// libpng's classic reading API, from memory. Its errors longjmp back to decode_into(); the
+// message is kept here. (The simplified png_image API misplaces rows of 16-bit interlaced
+// images in libpng 1.6.39, so it is used for writing only.)
+struct PngReader {
+  const std::vector<uint8_t>* bytes = nullptr;
+  size_t pos = 0;
+  char message[256] = "";
+};
+
+void png_read_bytes(png_structp png, png_bytep out, size_t n) {
+  auto* r = static_cast<PngReader*>(png_get_io_ptr(png));
+  if (n > r->bytes->size() - r->pos) png_error(png, "unexpected end of file");
+  std::memcpy(out, r->bytes->data() + r->pos, n);
+  r->pos += n;
+}
+
+void png_fail(png_structp png, png_const_charp msg) {
+  auto* r = static_cast<PngReader*>(png_get_error_ptr(png));
+  std::snprintf(r->message, sizeof r->message, "%s", msg);
+  png_longjmp(png, 1);
+}
+
+void png_ignore_warning(png_structp, png_const_charp) {}
+
+// Fills `out` (sized by `size`, called once the dimensions are known). Returns false with
+// r.message set on any error. Everything with a destructor lives outside this function, as
+// longjmp skips destructors.
+bool decode_into(PngReader& r, Image8& out) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r, png_fail, png_ignore_warning);
+  if (!png) return std::snprintf(r.message, sizeof r.message, "out of memory"), false;
+  png_infop info = png_create_info_struct(png);
+  png_bytep* volatile rows = nullptr;  // set after setjmp, read after a longjmp
+  if (setjmp(png_jmpbuf(png))) {
+    std::free(rows);
+    png_destroy_read_struct(&png, &info, nullptr);
+    return false;
+  }
+  if (!info) png_error(png, "out of memory");
+  png_set_read_fn(png, &r, png_read_bytes);
+  png_read_info(png, info);
+  const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+  if (w > 65536 || h > 65536) png_error(png, "larger than 65536 pixels per side");
+  // Any PNG to 8-bit RGB(A): palette and low bit depths expanded, 16 bits scaled, gray copied
+  // to RGB, tRNS made an alpha channel, Adam7 passes merged.
+  png_set_expand(png);
+  png_set_scale_16(png);
+  png_set_gray_to_rgb(png);
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  const int channels = png_get_channels(png, info);
+  if (channels != 3 && channels != 4) png_error(png, "unexpected channel count");
+  out.width = int(w), out.height = int(h), out.channels = channels;
+  out.pixels.resize(size_t(w) * size_t(h) * size_t(channels));
+  rows = static_cast<png_bytep*>(std::malloc(sizeof(png_bytep) * h));
+  if (!rows) png_error(png, "out of memory");
+  for (png_uint_32 y = 0; y < h; ++y) rows[y] = out.pixels.data() + size_t(y) * size_t(w) * size_t(channels);
+  png_read_image(png, rows);
+  png_read_end(png, nullptr);  // the chunks after the image data, CRCs included
+  std::free(rows);
+  png_destroy_read_struct(&png, &info, nullptr);
+  return true;
+}
+
+}  // namespace
+
 Image8 decode_png(const std::vector<uint8_t>& b, const std::string& what) {
-  static const uint8_t sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  if (b.size() < 8 || std::memcmp(b.data(), sig, 8) != 0) throw Error(what + ": not a PNG file");
-  size_t pos = 8;
-  uint32_t w = 0, h = 0;
-  int color = -1, depth = 0;
-  std::vector<uint8_t> z;
-  while (pos + 8 <= b.size()) {
-    uint32_t n = get32(&b[pos]);
-    std::string type(reinterpret_cast<const char*>(&b[pos + 4]), 4);
-    if (pos + 12 + size_t(n) > b.size()) throw Error(what + ": truncated PNG");
-    const uint8_t* d = &b[pos + 8];
-    if (type == "IHDR") {
-      if (n < 13) throw Error(what + ": bad PNG header");
-      w = get32(d), h = get32(d + 4), depth = d[8], color = d[9];
-      if (d[12] != 0) throw Error(what + ": interlaced PNG is not supported");
-    } else if (type == "IDAT") {
-      z.insert(z.end(), d, d + n);
-    } else if (type == "IEND") {
-      break;
-    }
-    pos += 12 + n;
-  }
-  if (depth != 8 || (color != 0 && color != 2 && color != 6) || w == 0 || h == 0 || w > 65536 || h > 65536)
-    throw Error(what + ": unsupported PNG (8-bit gray, RGB or RGBA only)");
-  int in_ch = color == 0 ? 1 : color == 2 ? 3 : 4;
-  size_t row = size_t(w) * in_ch;
-  std::vector<uint8_t> raw((row + 1) * h);
-  uLongf rlen = uLongf(raw.size());
-  if (uncompress(raw.data(), &rlen, z.data(), uLong(z.size())) != Z_OK || rlen != raw.size())
-    throw Error(what + ": corrupt PNG data");
-  Image8 img;
-  img.width = int(w), img.height = int(h), img.channels = in_ch == 4 ? 4 : 3;
-  std::vector<uint8_t> prev(row, 0), cur(row);
-  img.pixels.resize(size_t(w) * h * img.channels);
-  for (uint32_t y = 0; y < h; ++y) {
-    uint8_t f = raw[y * (row + 1)];
-    const uint8_t* src = &raw[y * (row + 1) + 1];
-    for (size_t x = 0; x < row; ++x) {
-      int a = x >= size_t(in_ch) ? cur[x - in_ch] : 0, up = prev[x], c = x >= size_t(in_ch) ? prev[x - in_ch] : 0;
-      int v = src[x];
-      switch (f) {
-        case 0: break;
-        case 1: v += a; break;
-        case 2: v += up; break;
-        case 3: v += (a + up) / 2; break;
-        case 4: {
-          int p = a + up - c, pa = std::abs(p - a), pb = std::abs(p - up), pc = std::abs(p - c);
-          v += (pa <= pb && pa <= pc) ? a : (pb <= pc ? up : c);
-          break;
-        }
-        default: throw Error(what + ": bad PNG filter");
-      }
-      cur[x] = uint8_t(v);
-    }
-    for (uint32_t x = 0; x < w; ++x)
-      for (int ch = 0; ch < img.channels; ++ch)
-        img.pixels[(size_t(y) * w + x) * img.channels + ch] = in_ch == 1 ? cur[x] : cur[x * in_ch + ch];
-    std::swap(prev, cur);
-  }
-  return img;
+  PngReader r;
+  r.bytes = &b;
+  if (b.size() < 8 || png_sig_cmp(b.data(), 0, 8) != 0) throw Error(what + ": not a PNG file");
+  Image8 out;
+  if (!decode_into(r, out)) throw Error(what + ": corrupt PNG (" + r.message + ")");
+  return out;
 }
 
 Image8 read_png(const std::string& path) { return decode_png(read_file(path), path); }

@@ -12,7 +12,9 @@ add_library(tauview_io STATIC
   ${CMAKE_CURRENT_LIST_DIR}/session.cpp
 )
 target_include_directories(tauview_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tauview_io PUBLIC tauview_renderer PRIVATE ZLIB::ZLIB tauview_warnings)
+# PNG through libpng (libpng-dev).
+find_package(PNG REQUIRED)
+target_link_libraries(tauview_io PUBLIC tauview_renderer PRIVATE ZLIB::ZLIB PNG::PNG tauview_warnings)
 
 option(TAUVIEW_WITH_ITK "Read NRRD, MetaImage, NIfTI, VTK and DICOM through ITK when it is installed" ON)
 set(TAUVIEW_HAVE_ITK 0)
