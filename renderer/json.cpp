@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <unordered_set>
 
 #include "error.h"
 
@@ -24,6 +25,11 @@ const Json* Json::find(const std::string& key) const {
 Json& Json::push(Json v) {
   items_.push_back(std::move(v));
   return items_.back();
+}
+
+Json& Json::append(std::string key, Json v) {
+  members_.emplace_back(std::move(key), std::move(v));
+  return members_.back().second;
 }
 
 Json& Json::set(const std::string& key, Json v) {
@@ -90,17 +96,25 @@ class Parser {
 
   Json parse_object(int depth) {
     Json obj = Json::object();
+    std::unordered_set<std::string> seen;
     ++pos_;
     skip_ws();
     if (eat('}')) return obj;
     for (;;) {
       skip_ws();
       if (pos_ >= s_.size() || s_[pos_] != '"') fail("expected a string key");
+      const size_t key_pos = pos_;
       std::string key = parse_string();
+      // A repeated key is an error: which of the two values a reader takes differs between
+      // parsers, so a file that says two things says neither.
+      if (!seen.insert(key).second) {
+        pos_ = key_pos;
+        fail("duplicate key \"" + key + "\"");
+      }
       skip_ws();
       if (!eat(':')) fail("expected ':' after an object key");
       skip_ws();
-      obj.set(key, parse_value(depth + 1));
+      obj.append(std::move(key), parse_value(depth + 1));
       skip_ws();
       if (eat(',')) continue;
       if (eat('}')) return obj;
@@ -204,7 +218,7 @@ class Parser {
     }
     std::string tok = s_.substr(start, pos_ - start);
     double v = std::strtod(tok.c_str(), nullptr);
-    if (!std::isfinite(v)) fail("number out of range");
+    if (!std::isfinite(v)) pos_ = start, fail("number " + tok + " is out of range (not a finite double)");
     return Json::number(v);
   }
   static bool isdigit(char c) { return c >= '0' && c <= '9'; }

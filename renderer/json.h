@@ -1,5 +1,16 @@
 // A small strict JSON reader and writer (RFC 8259), enough for transfer functions, ParaView
-// presets and session files. Numbers are doubles; objects keep key order.
+// presets and session files. Numbers are doubles; objects keep key order. Errors (malformed
+// text, a duplicate key, a number that overflows a double, text after the document, nesting
+// deeper than 512) name the line and column.
+//
+// Why ours and not nlohmann-json (nlohmann-json3-dev, checked with 3.11.2): nlohmann accepts a
+// duplicate key silently (the last value wins), and the parser callback that could refuse it is
+// told neither line nor column; its number-overflow error ("1e999") has no position either. So
+// keeping these errors with their positions would take a callback, a second scan for positions
+// and a conversion into the tree type the TF, session, preset and bench code use, which is about
+// as much code as this parser (300 lines with the writer), and it is fuzzed already
+// (scripts/fuzz.sh, tests/fuzz). The standard says objects "SHOULD" have unique keys; we refuse
+// them because a TF or session that says two things says neither.
 #pragma once
 
 #include <map>
@@ -39,7 +50,8 @@ class Json {
   const Json* find(const std::string& key) const;
   // Builders.
   Json& push(Json v);
-  Json& set(const std::string& key, Json v);
+  Json& set(const std::string& key, Json v);      // replaces an existing key
+  Json& append(std::string key, Json v);             // the caller knows the key is new
 
   // Throws Error("<what>: JSON syntax error at line L column C: ...") on malformed text.
   static Json parse(const std::string& text, const std::string& what);

@@ -42,6 +42,29 @@ TEST(Json, RejectsMalformedInput) {
   }
 }
 
+TEST(Json, DuplicateKeysAreAnErrorAtTheSecondKey) {
+  try {
+    Json::parse("{\"opacity\": [],\n \"x\": {\"a\": 1, \"a\": 2}}", "tf.json");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "tf.json: JSON syntax error at line 2 column 16: duplicate key \"a\"");
+  }
+  // The same key in different objects is fine.
+  EXPECT_NO_THROW(Json::parse("[{\"a\": 1}, {\"a\": 2, \"b\": {\"a\": 3}}]", "t"));
+}
+
+TEST(Json, NonFiniteNumbersAndTrailingTextAreErrorsWithAPosition) {
+  for (auto [text, where] : {std::pair{"[1,\n 1e999]", "line 2 column 2"}, {"{\"a\": -1e400}", "line 1 column 7"},
+                             {"[1, 2]\n  x", "line 2 column 3"}, {"[NaN]", "line 1 column 2"}, {"Infinity", "line 1 column 1"}}) {
+    try {
+      Json::parse(text, "t");
+      ADD_FAILURE() << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << text << ": " << e.what();
+    }
+  }
+}
+
 TEST(Json, DeepNestingIsAnErrorNotACrash) {
   std::string deep(100000, '[');
   EXPECT_THROW(Json::parse(deep, "t"), Error);
