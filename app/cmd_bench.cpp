@@ -3,12 +3,46 @@
 #include <filesystem>
 
 #include "bench.h"
+#include "bench_interactive.h"
 #include "cli.h"
 #include "commands.h"
 #include "error.h"
 #include "report/bench_report.h"
 
 namespace tauview {
+
+namespace {
+
+// --scene interactive (app/bench_interactive.h) from the parsed options: --volume (with its raw
+// options, --tf and an explicit --threshold) replaces the four volumes, --size the view.
+int run_interactive(const bench::BenchConfig& b, bool threshold_given, double target_fps, bool json) {
+  bench::InteractiveConfig c;
+  if (b.volume) {
+    bench::InteractiveVolume iv;
+    iv.name = std::filesystem::path(*b.volume).filename().string();
+    iv.path = *b.volume, iv.raw = b.raw, iv.tf = b.tf;
+    if (threshold_given) iv.threshold = b.threshold;
+    c.volumes.push_back(iv);
+  }
+  if (b.size) c.size = *b.size;
+  c.threads = b.threads, c.isa = b.isa, c.log = b.log, c.target_fps = target_fps;
+  if (b.layouts.size() == 1) c.layout = b.layouts[0];
+  bench::BenchResult info;
+  info.cpu = bench::cpu_model();
+  info.threads = b.threads > 0 ? b.threads : Renderer().max_threads();
+  info.isa = b.isa == Isa::automatic ? best_isa() : b.isa;
+  const std::vector<bench::InteractiveResult> r = bench::run_interactive_bench(c);
+  if (json) {
+    Json j = bench::to_json(info);
+    j.set("interactive", bench::interactive_json(r));
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("%s", bench::format_interactive_text(r).c_str());
+  }
+  return 0;
+}
+
+}  // namespace
 
 int cmd_bench(const std::vector<std::string>& argv) {
   cli::Parser p("tauview bench", "[options]");
@@ -17,10 +51,21 @@ int cmd_bench(const std::vector<std::string>& argv) {
   std::optional<std::string> report;
   cli::CameraOptions cam;
   cam.orbit = c.orbit;  // the bench's camera defaults differ from render's (elevation 20)
-  p.option("--scene", "S", "table1 (default) | large | all", [&](const std::string& v) {
-    if (v != "table1" && v != "large" && v != "all") throw Error("--scene: expected table1, large or all, got '" + v + "'");
-    c.scenes = v;
-  });
+  bool interactive = false, threshold_given = false;
+  double target_fps = 30;
+  p.option("--scene", "S", "table1 (default) | large | all | interactive (the viewer's render loop, docs/viewer.md)",
+           [&](const std::string& v) {
+             interactive = v == "interactive";
+             if (interactive) return;
+             if (v != "table1" && v != "large" && v != "all")
+               throw Error("--scene: expected table1, large, all or interactive, got '" + v + "'");
+             c.scenes = v;
+           });
+  p.option("--target-fps", "FPS", "interactive scene: the governor's target, 15 | 30 (default) | 60",
+           [&](const std::string& v) {
+             target_fps = cli::to_double(v, "target-fps");
+             if (target_fps != 15 && target_fps != 30 && target_fps != 60) throw Error("--target-fps must be 15, 30 or 60");
+           });
   p.option("--volume", "VOLUME", "volume of the table1 scene (default ../shared/data/neghip_64x64x64_uint8.raw)",
            [&](const std::string& v) { c.volume = v; });
   p.option("--tf", "FILE", "transfer function of the table1 scene (default ../shared/tf/table1.json)",
@@ -40,7 +85,10 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (c.reps < 1 || c.reps > 1000) throw Error("--reps must be between 1 and 1000");
   });
   p.option("--threshold", "T", "skip segments with s_max below this data value (default 32, 0 = off)",
-           [&](const std::string& v) { c.threshold = cli::read_threshold(v); });
+           [&](const std::string& v) {
+             c.threshold = cli::read_threshold(v);
+             threshold_given = true;
+           });
   p.option("--ert", "E", "early ray termination translucency (default 0.004)",
            [&](const std::string& v) { c.ert = cli::read_ert(v); });
   p.option("--reference-step", "S", "ground-truth sub-step in grid units (default 0.0625; large scene 0.125)",
@@ -78,6 +126,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   if (!p.positional.empty())
     throw Error("bench takes no positional arguments (use --volume), got '" + p.positional[0] + "'");
   c.orbit = cam.orbit;  // azimuth = the first view
+  if (interactive) return run_interactive(c, threshold_given && c.threshold, target_fps, json);
   if (report) {
     std::error_code ec;
     std::filesystem::create_directories(*report, ec);

@@ -160,19 +160,21 @@ __attribute__((always_inline)) inline void summed_read_v(const float* summed, I 
 
 // preint_average() of kernel.h from the reads of both ends (p: previous sample, c: current): the same
 // floats, since s_max's and s_min's lerps are these reads, and for s_max - s_min < kMinDelta the
-// midpoint's cell is the cell of one of the two ends (truncation is monotonic and the ends lie
-// less than one apart).
+// limit needs only the slopes of the two ends' cells (D).
 inline void preint_pair_v(const SummedRead& p, const SummedRead& c, F s_prev, F s, I size2, F e[4]) {
   const F smax = vmax(s_prev, s), smin = vmin(s_prev, s);
   const F delta = smax - smin;
   const M small = delta < fset(kMinDelta);
-  const I imid = imin(trunc_i((smax + smin) * fset(0.5f)), size2), icur = imin(trunc_i(s), size2);
-  const M mid_in_cur = (imid <= icur) & (icur <= imid);
+  const I ilo = imin(trunc_i(smin), size2), ihi = imin(trunc_i(smax), size2);
+  const M same = (ilo <= ihi) & (ihi <= ilo);
   const M cur_hi = s >= s_prev;
   const F inv = fset(1.0f) / delta;
+  // The limit's share of the upper cell (lanes in one cell, delta possibly 0, take D alone).
+  const F w = vmin((smax - to_f(ihi)) / delta, fset(1.0f));
   for (int ch = 0; ch < 4; ++ch) {
     const F hi = sel(cur_hi, c.T[ch], p.T[ch]), lo = sel(cur_hi, p.T[ch], c.T[ch]);
-    e[ch] = sel(small, sel(mid_in_cur, c.D[ch], p.D[ch]), (hi - lo) * inv);
+    const F dhi = sel(cur_hi, c.D[ch], p.D[ch]), dlo = sel(cur_hi, p.D[ch], c.D[ch]);
+    e[ch] = sel(small, sel(same, dlo, dlo + (dhi - dlo) * w), (hi - lo) * inv);
   }
 }
 
@@ -395,7 +397,11 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
   const F zero = fset(0.0f), one = fset(1.0f);
   // Pixel coordinates from constant lane offsets: building them with scalar stores and one
   // vector load stalled on store forwarding.
-  const F px = fset(float(px0)) + fload(kLaneDx.v), py = fset(float(py0)) + fload(kLaneDy.v);
+  // With the pixel lattice, the camera pixel lat_x + lat_s (px0 + lane): integers, exact in
+  // float, so the rays below are the full render's to the bit.
+  const F ls = fset(float(c.lat_s));
+  const F px = fset(float(c.lat_x + c.lat_s * px0)) + fload(kLaneDx.v) * ls;
+  const F py = fset(float(c.lat_y + c.lat_s * py0)) + fload(kLaneDy.v) * ls;
   F o[3], d[3];
   if constexpr (Ortho) {
     for (int a = 0; a < 3; ++a) o[a] = (fset(f.a[a]) + px * fset(f.b[a])) + py * fset(f.c[a]), d[a] = fset(f.dir[a]);
@@ -499,7 +505,7 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
   alignas(64) float res_r[W], res_g[W], res_b[W], res_t[W];
   uint64_t samples = 0;
   double nominal = 0;
-  const int width = c.opts.width;
+  const int width = c.out_w;
   // Only the redundant layouts (8x or 16x the plain bytes) gained from it when measured; for
   // plain volumes the four corner rows would need four prefetches per lane, which cost more.
   const bool prefetch = (S == Store::red8 || S == Store::red16) &&
