@@ -860,20 +860,24 @@ std::string targets_text(const SceneResult& s, const std::string& bullet) {
     if (worst_letter)
       o << bullet << "target: every Table 1 row >= 100x the paper; slowest row " << worst_letter << " at "
         << fmt("%.0f", worst) << "x\n";
-    // VTK's figures were measured on the default scene only.
+    // VTK's figures are constants, not measured by this run: quoted from shared/PERFORMANCE.md
+    // (VTK 9.1's CPU raycaster on this scene on the project's 2-core Zen 4 machine, quoted here
+    // since 2026-12-12), and only for the default scene they were measured on.
     const bool default_scene = s.width == 256 && s.height == 256 && s.volume_desc.find("neghip") != std::string::npos;
     for (double d : {0.45, 0.9})
       if (const Row* r = best(Method::standard, d); r && default_scene)
-        o << bullet << "for scale: VTK 9.1 CPU raycaster ~" << (d < 0.5 ? "74 fps, 4.1" : "94 fps, 6.3")
-          << " ns/nominal sample at d=" << fmt("%g", d) << "; standard here " << fmt("%.0f", r->fps()) << " fps, "
-          << fmt("%.3f", r->ns_per_nominal()) << " ns/nominal (" << fmt("%.1f", r->fps() / (d < 0.5 ? 74 : 94))
-          << "x, target >= 10x)\n";
+        o << bullet << "for scale (not measured by this run): VTK 9.1 CPU raycaster ~"
+          << (d < 0.5 ? "74 fps, 4.1" : "94 fps, 6.3") << " ns/nominal sample at d=" << fmt("%g", d)
+          << " as quoted in shared/PERFORMANCE.md (measured separately, quoted since 2026-12-12); standard here "
+          << fmt("%.0f", r->fps()) << " fps, " << fmt("%.3f", r->ns_per_nominal()) << " ns/nominal ("
+          << fmt("%.1f", r->fps() / (d < 0.5 ? 74 : 94)) << "x the quoted figure, target >= 10x)\n";
     if (s.ratios)
       o << bullet << "target: best ISA >= 8x scalar without ESS on one thread; measured "
         << fmt("%.2f", s.ratios->scalar_noess_ms / s.ratios->best_ms) << "x\n";
   } else if (s.name == "large") {
     if (const Row* r = best(Method::preint, 0.5))
-      o << bullet << "target: large scene >= 60 fps (VTK ~7 fps, 3.1 ns/nominal); preint d=0.5 measured "
+      o << bullet << "target: large scene >= 60 fps (VTK ~7 fps, 3.1 ns/nominal: a constant from the performance "
+        << "issue, quoted since 2026-12-12, not measured by this run); preint d=0.5 measured "
         << fmt("%.0f", r->fps()) << " fps, " << fmt("%.3f", r->ns_per_nominal()) << " ns/nominal (" << variant(*r)
         << ")\n";
   }

@@ -2,11 +2,15 @@
 // option errors. Timings are never asserted (speed is what the bench itself reports).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench.h"
@@ -66,23 +70,54 @@ TEST(BenchJson, PrintsOneObjectWithEveryKey) {
   ASSERT_TRUE(j.is_object());
   for (const char* k : {"cpu", "threads", "isa", "rows"}) EXPECT_NE(j.find(k), nullptr) << k;
   EXPECT_TRUE(j.find("cpu")->is_string());
-  EXPECT_GE(j.find("threads")->as_number(), 1);
+  // --threads not given: every hardware thread.
+  EXPECT_EQ(j.find("threads")->as_number(), double(std::max(1u, std::thread::hardware_concurrency())));
+  EXPECT_EQ(j.find("isa")->as_string(), isa_name(best_isa()));
   const Json& rows = *j.find("rows");
   ASSERT_TRUE(rows.is_array());
-  // 5 methods x 2 d x ESS on/off x 2 layouts.
+  // 5 methods x 2 d x ESS on/off x 2 layouts: each combination exactly once.
   EXPECT_EQ(rows.items().size(), 40u);
+  std::set<std::string> combos;
+  std::map<double, double> nominal_by_step;
   for (const Json& row : rows.items()) {
     for (const char* k : {"scene", "method", "step", "ess", "layout", "isa", "median_ms", "fps", "samples",
                           "nominal_samples", "ns_per_nominal_sample", "rmse", "psnr"})
       ASSERT_NE(row.find(k), nullptr) << k;
+    const std::string method = row.find("method")->as_string();
+    const double step = row.find("step")->as_number();
     EXPECT_EQ(row.find("scene")->as_string(), "table1");
-    EXPECT_TRUE(row.find("ess")->is_bool());
-    EXPECT_GT(row.find("median_ms")->as_number(), 0);
+    EXPECT_TRUE(step == 0.45 || step == 0.9) << step;
+    EXPECT_TRUE(row.find("layout")->as_string() == "plain" || row.find("layout")->as_string() == "redundant");
+    EXPECT_EQ(row.find("isa")->as_string(), isa_name(best_isa()));
+    combos.insert(method + row.find("step")->dump() + row.find("ess")->dump() + row.find("layout")->as_string());
+    // The derived columns follow from the measured ones.
+    const double ms = row.find("median_ms")->as_number(), nominal = row.find("nominal_samples")->as_number();
+    EXPECT_GT(ms, 0);
+    EXPECT_DOUBLE_EQ(row.find("fps")->as_number(), 1000.0 / ms);
+    EXPECT_DOUBLE_EQ(row.find("ns_per_nominal_sample")->as_number(), ms * 1e6 / nominal);
+    EXPECT_LE(row.find("min_ms")->as_number(), ms);
+    EXPECT_GE(row.find("max_ms")->as_number(), ms);
+    // Samples taken never exceed the nominal count by more than the partial segments (one per ray).
     EXPECT_GT(row.find("samples")->as_number(), 0);
-    EXPECT_GT(row.find("nominal_samples")->as_number(), 0);
-    EXPECT_TRUE(row.find("rmse")->is_number());
-    EXPECT_TRUE(row.find("psnr")->is_number() || row.find("psnr")->is_null());
+    EXPECT_LE(row.find("samples")->as_number(), nominal + 32 * 32 + 1);
+    // Nominal samples depend on the geometry and d only (the same for every method, ESS, layout).
+    auto [it, fresh] = nominal_by_step.emplace(step, nominal);
+    if (!fresh) {
+      EXPECT_EQ(nominal, it->second) << method;
+    }
+    const double rmse = row.find("rmse")->as_number();
+    EXPECT_GE(rmse, 0);
+    EXPECT_LT(rmse, 0.2) << method << " d=" << step;
+    if (rmse > 0) {
+      EXPECT_NEAR(row.find("psnr")->as_number(), -20 * std::log10(rmse), 1e-9);
+    } else {
+      EXPECT_TRUE(row.find("psnr")->is_null());
+    }
   }
+  EXPECT_EQ(combos.size(), 40u);
+  // Half the step, twice the nominal samples.
+  ASSERT_EQ(nominal_by_step.size(), 2u);
+  EXPECT_NEAR(nominal_by_step[0.45] / nominal_by_step[0.9], 2.0, 0.01);
 }
 
 TEST(BenchMetrics, RmseAndPsnrKnownValues) {
@@ -184,7 +219,9 @@ TEST(BenchRows, EssAndLayoutDoNotChangeTheImage) {
     for (auto& b : rows)
       if (a.method == b.method && a.step == b.step) {
         ASSERT_TRUE(a.rmse && b.rmse);
-        EXPECT_NEAR(*a.rmse, *b.rmse, 2e-3) << method_name(a.method) << " d=" << a.step;
+        // ESS and the layout change what is read, not what is computed: the images are the same
+        // bit for bit, so their error against the reference is exactly equal.
+        EXPECT_EQ(*a.rmse, *b.rmse) << method_name(a.method) << " d=" << a.step;
         EXPECT_GE(a.samples, 1);
       }
   // Skipping can only remove samples.
