@@ -28,6 +28,9 @@ tauview_test(render_test SOURCES render_test.cpp LABELS render threads)
 tauview_test(thread_pool_test SOURCES thread_pool_test.cpp LABELS unit threads)
 tauview_test(shading_test SOURCES shading_test.cpp LABELS render)
 tauview_test(render_alloc_test SOURCES render_alloc_test.cpp LABELS render)
+# Independent known answers: slab colour per method, ERT bound, perspective paths, 16-bit
+# threshold, random scenes (SIMD vs scalar, convergence to the reference).
+tauview_test(render_known_test SOURCES render_known_test.cpp LABELS render)
 tauview_test(render_lattice_test SOURCES render_lattice_test.cpp LABELS render)
 find_package(PNG REQUIRED)
 tauview_test(image_io_test SOURCES image_io_test.cpp LABELS unit LIBS PNG::PNG)
