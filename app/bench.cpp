@@ -497,8 +497,17 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
     cost.bake_us = median_time_us(101, [&] { t = bake_for(s.tf, p, pv.volume()); });
     EmptySpaceMap e;
     cost.classify_us = median_time_us(101, [&] { e = classify_macrocells(pv, t); });
-    p.full_table = true;
-    cost.full_ms = median_time_us(5, [&] { t = bake_for(s.tf, p, pv.volume()); }) / 1e3;
+    // The 2D table alone, from the summed integrals: what a TF edit adds for preint-full.
+    auto full_ms = [&](int size, int reps) {
+      BakeParams q = p;
+      q.size = size;
+      std::vector<double> T = summed_integrals(s.tf, q);
+      std::vector<Rgba> full;
+      return median_time_us(reps, [&] { full = full_table(T.data(), size); }) / 1e3;
+    };
+    cost.full_ms = full_ms(256, 101);
+    cost.full_1024_ms = full_ms(1024, 11);
+    cost.full_4096_ms = full_ms(4096, 3);
     out.tf_cost = cost;
   }
 
@@ -653,6 +662,8 @@ Json to_json(const BenchResult& r) {
       t.set("bake_us", Json::number(s.tf_cost->bake_us));
       t.set("classify_macrocells_us", Json::number(s.tf_cost->classify_us));
       t.set("preint_full_table_ms", Json::number(s.tf_cost->full_ms));
+      t.set("preint_full_table_1024_ms", Json::number(s.tf_cost->full_1024_ms));
+      t.set("preint_full_table_4096_ms", Json::number(s.tf_cost->full_4096_ms));
       sj.set("tf_change", std::move(t));
     }
     if (s.ratios) {
@@ -773,8 +784,9 @@ std::string extras_text(const SceneResult& s, const std::string& bullet) {
     o << bullet << "memory: plain layout " << fmt("%.2f", s.plain_bytes / 1048576.0) << " MiB\n";
   if (s.tf_cost)
     o << bullet << "TF change: bake() " << fmt("%.1f", s.tf_cost->bake_us) << " us, classify_macrocells "
-      << fmt("%.1f", s.tf_cost->classify_us) << " us, bake() with preint-full's 2D table "
-      << fmt("%.2f", s.tf_cost->full_ms) << " ms (medians)\n";
+      << fmt("%.1f", s.tf_cost->classify_us) << " us, preint-full's 2D table "
+      << fmt("%.3f", s.tf_cost->full_ms) << " ms (1024 entries " << fmt("%.1f", s.tf_cost->full_1024_ms)
+      << " ms, 4096 " << fmt("%.0f", s.tf_cost->full_4096_ms) << " ms) (medians)\n";
   if (s.ratios) {
     const auto& q = *s.ratios;
     o << bullet << "one thread, " << method_name(q.method) << " d=" << fmt("%g", q.step) << ": best ("
@@ -848,20 +860,24 @@ std::string targets_text(const SceneResult& s, const std::string& bullet) {
     if (worst_letter)
       o << bullet << "target: every Table 1 row >= 100x the paper; slowest row " << worst_letter << " at "
         << fmt("%.0f", worst) << "x\n";
-    // VTK's figures were measured on the default scene only.
+    // VTK's figures are constants, not measured by this run: quoted from shared/PERFORMANCE.md
+    // (VTK 9.1's CPU raycaster on this scene on the project's 2-core Zen 4 machine, quoted here
+    // since 2026-12-12), and only for the default scene they were measured on.
     const bool default_scene = s.width == 256 && s.height == 256 && s.volume_desc.find("neghip") != std::string::npos;
     for (double d : {0.45, 0.9})
       if (const Row* r = best(Method::standard, d); r && default_scene)
-        o << bullet << "for scale: VTK 9.1 CPU raycaster ~" << (d < 0.5 ? "74 fps, 4.1" : "94 fps, 6.3")
-          << " ns/nominal sample at d=" << fmt("%g", d) << "; standard here " << fmt("%.0f", r->fps()) << " fps, "
-          << fmt("%.3f", r->ns_per_nominal()) << " ns/nominal (" << fmt("%.1f", r->fps() / (d < 0.5 ? 74 : 94))
-          << "x, target >= 10x)\n";
+        o << bullet << "for scale (not measured by this run): VTK 9.1 CPU raycaster ~"
+          << (d < 0.5 ? "74 fps, 4.1" : "94 fps, 6.3") << " ns/nominal sample at d=" << fmt("%g", d)
+          << " as quoted in shared/PERFORMANCE.md (measured separately, quoted since 2026-12-12); standard here "
+          << fmt("%.0f", r->fps()) << " fps, " << fmt("%.3f", r->ns_per_nominal()) << " ns/nominal ("
+          << fmt("%.1f", r->fps() / (d < 0.5 ? 74 : 94)) << "x the quoted figure, target >= 10x)\n";
     if (s.ratios)
       o << bullet << "target: best ISA >= 8x scalar without ESS on one thread; measured "
         << fmt("%.2f", s.ratios->scalar_noess_ms / s.ratios->best_ms) << "x\n";
   } else if (s.name == "large") {
     if (const Row* r = best(Method::preint, 0.5))
-      o << bullet << "target: large scene >= 60 fps (VTK ~7 fps, 3.1 ns/nominal); preint d=0.5 measured "
+      o << bullet << "target: large scene >= 60 fps (VTK ~7 fps, 3.1 ns/nominal: a constant from the performance "
+        << "issue, quoted since 2026-12-12, not measured by this run); preint d=0.5 measured "
         << fmt("%.0f", r->fps()) << " fps, " << fmt("%.3f", r->ns_per_nominal()) << " ns/nominal (" << variant(*r)
         << ")\n";
   }

@@ -28,7 +28,12 @@ tauview_test(render_test SOURCES render_test.cpp LABELS render threads)
 tauview_test(thread_pool_test SOURCES thread_pool_test.cpp LABELS unit threads)
 tauview_test(shading_test SOURCES shading_test.cpp LABELS render)
 tauview_test(render_alloc_test SOURCES render_alloc_test.cpp LABELS render)
-tauview_test(image_io_test SOURCES image_io_test.cpp LABELS unit)
+# Independent known answers: slab colour per method, ERT bound, perspective paths, 16-bit
+# threshold, random scenes (SIMD vs scalar, convergence to the reference).
+tauview_test(render_known_test SOURCES render_known_test.cpp LABELS render)
+tauview_test(render_lattice_test SOURCES render_lattice_test.cpp LABELS render)
+find_package(PNG REQUIRED)
+tauview_test(image_io_test SOURCES image_io_test.cpp LABELS unit LIBS PNG::PNG)
 tauview_test(cli_progress_test SOURCES cli_progress_test.cpp LABELS unit LIBS tauview_cli)
 
 # The command line, run as a user would.
@@ -46,5 +51,11 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)
 # The camera's matrix input and distributed pieces (the ParaView plugin's renderer side).
 tauview_test(camera_matrix_test SOURCES camera_matrix_test.cpp LABELS render)
 tauview_test(piece_test SOURCES piece_test.cpp LABELS render)
+
+# `tauview render` checked on the pixels it writes (named raw files, a closed-form slab).
+tauview_test(cli_image_test SOURCES cli_image_test.cpp LABELS unit)
+target_compile_definitions(cli_image_test PRIVATE TAUVIEW_EXE="$<TARGET_FILE:tauview>")
+add_dependencies(cli_image_test tauview)
+
 # The ParaView plugin's tests (only with TAUVIEW_PARAVIEW=ON).
 include(${CMAKE_CURRENT_SOURCE_DIR}/paraview/paraview.cmake)
