@@ -9,8 +9,11 @@ packages=(
   libglfw3-dev libgl-dev libglm-dev libimgui-dev libosmesa6-dev
   xvfb xdotool imagemagick x11-utils
 )
-# Extra package groups for later work are appended by the scripts/setup.d/*.list files.
-for list in "$(dirname "$0")"/setup.d/*.list; do
+# Extra package groups for later work are appended by the scripts/setup.d/*.list files; the
+# ParaView plugin's (about 250 packages, 4 min) only with TAUVIEW_PARAVIEW=1 (scripts/paraview.list).
+lists=("$(dirname "$0")"/setup.d/*.list)
+if [ "${TAUVIEW_PARAVIEW:-0}" = "1" ]; then lists+=("$(dirname "$0")/paraview.list"); fi
+for list in "${lists[@]}"; do
   [ -f "$list" ] || continue
   while read -r p; do
     case "$p" in ''|'#'*) ;; *) packages+=("$p") ;; esac

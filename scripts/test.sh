@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # Set up, build (Release, warnings as errors) and run the whole test suite with ctest.
 # TAUVIEW_SANITIZE=1 also builds and runs the suite under ASan+UBSan and the renderer tests
-# under TSan.
+# under TSan. TAUVIEW_PARAVIEW=1 installs ParaView and adds the plugin and its tests (docs/paraview.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 jobs=$(nproc)
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DTAUVIEW_WERROR=ON
+# TAUVIEW_PARAVIEW=1: the Release tree also builds the ParaView plugin and runs its pvbatch tests
+# (label paraview; the sanitizer trees never build it).
+paraview=OFF
+if [ "${TAUVIEW_PARAVIEW:-0}" = "1" ]; then paraview=ON; fi
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DTAUVIEW_WERROR=ON -DTAUVIEW_PARAVIEW=$paraview
 cmake --build build/release -j"$jobs"
 ctest --test-dir build/release --output-on-failure -j"$jobs"
 if [ "${TAUVIEW_SANITIZE:-0}" = "1" ]; then

@@ -8,7 +8,6 @@ pvbatch pv_render.py --plugin TauviewVolume.so --raw FILE --dims X,Y,Z --tf TF.j
 import argparse
 import json
 import math
-import os
 import subprocess
 import sys
 
@@ -194,8 +193,8 @@ def main():
     print("%d passed, %d failed" % (len(args.methods.split(",")) - len(set(f.split(":")[0] for f in failed)),
                                     len(set(f.split(":")[0] for f in failed))))
     sys.stdout.flush()
-    # pvbatch's own shutdown of the satellite ranks hung with 4 ranks: leave at once.
-    os._exit(1 if failed else 0)
+    if failed:
+        sys.exit(1)
 
 
 main()
