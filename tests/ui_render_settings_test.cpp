@@ -30,7 +30,7 @@ TfEditorModel editor(const TransferFunction& tf) {
 
 // Renders the panel's settings as the viewer does: snapshot, request, render thread.
 PublishedFrame render(const SceneParams& panel, const RenderOptions& options,
-                      const TfEditorModel& tf, RenderSize size = {40, 40, false}) {
+                      const TfEditorModel& tf, RenderSize size = {40, 40}) {
   const SceneParams p = scene_params_for(panel, tf);
   const BuiltScene b = build_scene(spheres(), tf.to_tf(), p);
   RenderThread rt;
@@ -120,7 +120,7 @@ TEST(RenderSettings, EverySettingReachesTheSceneAndTheRequest) {
   o.threads = 1;
   o.isa = Isa::scalar;
   o.method = Method::preint_full;  // the request takes the scene's method, not this
-  const RenderSize size = render_size(200, 100, resolution_from_percent(50), true, false, 0);
+  const RenderSize size = render_size(200, 100, resolution_from_percent(50));
   const Camera cam = camera();
   const RenderRequest r = make_render_request(b.scene, p.method, o, size, cam, 42);
   EXPECT_EQ(r.scene, b.scene);
@@ -140,7 +140,7 @@ TEST(RenderSettings, EverySettingReachesTheSceneAndTheRequest) {
   o.ess = true;
   o.threads = 2;
   const RenderRequest r2 =
-      make_render_request(b.scene, Method::preint, o, {64, 32, false}, cam, 43);
+      make_render_request(b.scene, Method::preint, o, {64, 32}, cam, 43);
   EXPECT_EQ(r2.options.ert, kErtOn);
   EXPECT_TRUE(r2.options.ess);
   EXPECT_EQ(r2.options.threads, 2);
@@ -156,7 +156,7 @@ TEST(RenderSettings, TheRenderThreadRendersWhatThePanelSet) {
 
   // Size: the resolution slider at 50% of a 120 x 80 view.
   const PublishedFrame half =
-      render(panel, base, tf, render_size(120, 80, resolution_from_percent(50), true, false, 0));
+      render(panel, base, tf, render_size(120, 80, resolution_from_percent(50)));
   EXPECT_EQ(half.frame->width, 60);
   EXPECT_EQ(half.frame->height, 40);
 

@@ -1,6 +1,8 @@
 // The viewer's controller without a window: loading, what it renders next and what is on screen,
 // TF edits and undo reaching the image, failed loads keeping the previous volume, sessions
-// round-tripping the view, the drag preview, and the scripted screenshot's steps.
+// round-tripping the view, drags and held widgets as interactions (governed frames, then the
+// final image), the governor's settings, the voxel layout, the frame log and the scripted
+// screenshot's steps.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -33,8 +35,7 @@ bool pump(ViewerController& c, const std::function<bool()>& done) {
     c.poll();
     c.update();
     if (done()) return true;
-    c.wait_render_idle(1);
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   return false;
 }
@@ -103,7 +104,7 @@ TEST(ViewerController, ASettingChangeRebuildsTheScene) {
   ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
   EXPECT_EQ(c.built_params().table_size, 1024);
   EXPECT_EQ(c.scene().scene->tables->size, 1024);
-  c.scene_params().method = Method::preint_full;  // its 2D table needs 256 entries
+  c.scene_params().table_size = 100;  // not a size the tables come in
   c.update();
   EXPECT_FALSE(c.scene_error().empty());
 }
@@ -175,19 +176,62 @@ TEST(ViewerController, ASessionWhoseVolumeFailsChangesNothing) {
   std::filesystem::remove(path);
 }
 
-TEST(ViewerController, ADragShowsAPreviewThenTheFullImage) {
+TEST(ViewerController, ADragRendersInteractiveFramesThenTheFinalImage) {
   ViewerController c(small_config());
   open(c);
+  const std::vector<float> home = pixels(c);
   c.rotate(0, 0, 0.2, 0);
   c.update();
   EXPECT_TRUE(c.dragging());
-  EXPECT_TRUE(c.preview());  // half resolution while the pointer moves
-  ASSERT_TRUE(pump(c, [&] { return c.shown().frame->width == 24; }));
+  EXPECT_TRUE(c.render_busy());
+  ASSERT_TRUE(pump(c, [&] { return c.shown().pass == Pass::interactive; }));
   EXPECT_FALSE(c.frame_complete());
+  EXPECT_GE(c.shown().input_t_ms, 0);
   c.end_drag();
   ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
   EXPECT_EQ(c.shown().frame->width, 48);
-  EXPECT_FALSE(c.preview());
+  EXPECT_EQ(c.shown().pass, Pass::final);
+  EXPECT_NE(pixels(c), home);
+  // Back to the start view: the final image is the full render's, bit for bit.
+  c.reset_view();
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+  EXPECT_EQ(pixels(c), home);
+}
+
+TEST(ViewerController, AWidgetHeldWhileEditingIsAnInteraction) {
+  ViewerController c(small_config());
+  open(c);
+  // A threshold slider dragged: edits while the widget is held are governed frames...
+  c.set_widget_held(true);
+  const DataWindow w = c.tf().window();
+  c.tf().set_threshold(w.lo + 0.2 * (w.hi - w.lo), false);
+  c.update();
+  EXPECT_TRUE(c.render_busy());
+  ASSERT_TRUE(pump(c, [&] { return c.shown().tag != 0 && c.shown().input_t_ms >= 0; }));
+  // ... and letting go ends the interaction: the final image follows.
+  c.set_widget_held(false);
+  EXPECT_TRUE(c.needs_redraw());  // the release is still to be sent
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
+  c.update();               // one more UI frame (the one that sent the release may have shown it)
+  c.take_display_change();  // the shell shows the final image
+  EXPECT_FALSE(c.needs_redraw());  // and may sleep
+}
+
+TEST(ViewerController, TheGovernorSettingsReachTheLoop) {
+  ViewerController c(small_config());
+  GovernorSettings g = c.governor();
+  EXPECT_TRUE(g.enabled);
+  g.enabled = false, g.target_fps = 60;
+  c.set_governor(g);
+  EXPECT_FALSE(c.governor().enabled);
+  EXPECT_EQ(c.governor().target_fps, 60);
+  open(c);
+  // Governor off: a drag's frames are full quality.
+  c.rotate(0, 0, 0.2, 0);
+  ASSERT_TRUE(pump(c, [&] { return c.shown().input_t_ms >= 0; }));
+  EXPECT_EQ(c.shown().scale, 1);
+  c.end_drag();
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
 }
 
 TEST(ViewerController, ScriptedScreenshotWaitsForFramesOfTheCompleteImage) {
@@ -206,8 +250,7 @@ TEST(ViewerController, ScriptedScreenshotWaitsForFramesOfTheCompleteImage) {
 TEST(ViewerController, ScriptedScreenshotFailsOnABadScene) {
   ViewerConfig cfg = small_config();
   cfg.screenshot = temp_path("unused.png");
-  cfg.scene.method = Method::preint_full;
-  cfg.scene.table_size = 1024;
+  cfg.scene.table_size = 100;  // not a size the tables come in
   ViewerController c(cfg);
   c.set_view_size(48, 40);
   c.start();
@@ -246,8 +289,8 @@ TEST(FrameLog, TheControllerLogsOneRowPerNewFrameWithItsInputAndPass) {
     c.frame_displayed();  // the same frame again: no row
     const double before_drag = c.ms_since_start();
     c.rotate(0, 0, 0.2, 0);
-    ASSERT_TRUE(pump(c, [&] { return c.shown().frame->width == 24; }));
-    c.frame_displayed();  // the preview
+    ASSERT_TRUE(pump(c, [&] { return c.shown().pass == Pass::interactive; }));
+    c.frame_displayed();  // a governed frame of the drag
     c.end_drag();
     ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
     c.frame_displayed();  // the full frame after release
@@ -259,7 +302,7 @@ TEST(FrameLog, TheControllerLogsOneRowPerNewFrameWithItsInputAndPass) {
   char buf[256];
   while (std::fgets(buf, sizeof buf, f)) lines.emplace_back(buf);
   std::fclose(f);
-  ASSERT_EQ(lines.size(), 4u);
+  ASSERT_EQ(lines.size(), 4u) << lines[0] << (lines.size() > 1 ? lines[1] : "") << (lines.size() > 2 ? lines[2] : "");
   EXPECT_EQ(lines[0], std::string(kFrameLogHeader) + "\n");
   auto field = [&](int line, int col) {
     std::string s = lines[size_t(line)];
@@ -271,7 +314,8 @@ TEST(FrameLog, TheControllerLogsOneRowPerNewFrameWithItsInputAndPass) {
   EXPECT_EQ(field(1, 4), "1");  // --step 1
   EXPECT_EQ(field(1, 5), "final");
   EXPECT_NE(field(2, 1), "");
-  EXPECT_EQ(field(2, 3), "0.5");
+  EXPECT_GT(std::stod(field(2, 3)), 0);
+  EXPECT_LE(std::stod(field(2, 3)), 1);
   EXPECT_EQ(field(2, 5), "interactive");
   EXPECT_EQ(field(3, 3), "1");
   EXPECT_EQ(field(3, 5), "final");

@@ -51,12 +51,14 @@ std::string default_ini_path() {
   return (dir / "imgui.ini").string();
 }
 
-// Persisted layout: window size, side panel width, histogram scale ([Tauview][Layout] in the ini).
+// Persisted layout: window size, side panel width, histogram scale, the governor's settings
+// ([Tauview][Layout] in the ini).
 struct WindowLayout {
   int window_w = 1280, window_h = 800;
   float panel_width = 0;  // points; 0 = default
   bool log_histogram = true;
-  bool half_res_drag = true;
+  bool governor = true;
+  int target_fps = 30;
 };
 
 class ViewerWindow {
@@ -221,16 +223,18 @@ void ViewerWindow::register_ini_handler() {
     if (std::sscanf(line, "WindowSize=%d,%d", &a, &b) == 2) l.window_w = a, l.window_h = b;
     else if (std::sscanf(line, "PanelWidth=%f", &f) == 1) l.panel_width = f;
     else if (std::sscanf(line, "LogHistogram=%d", &a) == 1) l.log_histogram = a != 0;
-    else if (std::sscanf(line, "HalfResDrag=%d", &a) == 1) l.half_res_drag = a != 0;
+    else if (std::sscanf(line, "Governor=%d", &a) == 1) l.governor = a != 0;
+    else if (std::sscanf(line, "TargetFps=%d", &a) == 1) l.target_fps = a;
   };
   h.WriteAllFn = [](ImGuiContext*, ImGuiSettingsHandler* handler, ImGuiTextBuffer* out) {
     auto* self = static_cast<ViewerWindow*>(handler->UserData);
     WindowLayout& l = self->layout_;
     if (self->window_) glfwGetWindowSize(self->window_, &l.window_w, &l.window_h);
     l.log_histogram = self->panels_.tf_view.log_histogram;
-    l.half_res_drag = self->controller_.half_res_drag();
-    out->appendf("[Tauview][Layout]\nWindowSize=%d,%d\nPanelWidth=%.0f\nLogHistogram=%d\nHalfResDrag=%d\n\n", l.window_w,
-                 l.window_h, l.panel_width, l.log_histogram ? 1 : 0, l.half_res_drag ? 1 : 0);
+    l.governor = self->controller_.governor().enabled;
+    l.target_fps = int(self->controller_.governor().target_fps);
+    out->appendf("[Tauview][Layout]\nWindowSize=%d,%d\nPanelWidth=%.0f\nLogHistogram=%d\nGovernor=%d\nTargetFps=%d\n\n",
+                 l.window_w, l.window_h, l.panel_width, l.log_histogram ? 1 : 0, l.governor ? 1 : 0, l.target_fps);
   };
   ImGui::GetCurrentContext()->SettingsHandlers.push_back(h);
 }
@@ -313,7 +317,9 @@ void ViewerWindow::frame() {
   draw_status(c, panels_, ImVec2(vp->Pos.x, vp->Pos.y + vp->Size.y - status_h), ImVec2(vp->Size.x, status_h));
   draw_dialogs(c);
 
-  // The edit of this frame becomes the next snapshot and request; a new frame is uploaded.
+  // The edit of this frame becomes the next snapshot and view (an interaction while a widget
+  // or the view is held); a new frame is uploaded.
+  c.set_widget_held(ImGui::IsAnyItemActive());
   c.update();
   if (c.take_display_change()) {
     display_->show(*c.shown().frame, c.background());
@@ -378,7 +384,10 @@ void ViewerWindow::wait_for_events() {
 int ViewerWindow::run() {
   open_window();
   panels_.tf_view.log_histogram = layout_.log_histogram;
-  controller_.half_res_drag() = layout_.half_res_drag;
+  GovernorSettings g = controller_.governor();
+  g.enabled = layout_.governor;
+  if (layout_.target_fps == 15 || layout_.target_fps == 30 || layout_.target_fps == 60) g.target_fps = layout_.target_fps;
+  controller_.set_governor(g);
   controller_.start();
   while (!glfwWindowShouldClose(window_) && controller_.exit_code() < 0) {
     frame();

@@ -30,7 +30,7 @@ ViewerController::ViewerController(const ViewerConfig& cfg, std::function<void()
       scene_params_(cfg.scene),
       options_(cfg.options),
       background_(cfg.background),
-      renderer_(std::make_unique<RenderThread>(std::move(wake))) {
+      loop_(std::make_unique<RenderLoop>(std::move(wake))) {
   if (cfg_.orientation) {
     const auto& q = *cfg_.orientation;
     arcball_.set_home(Quat{q[0], q[1], q[2], q[3]}, cfg_.orbit);
@@ -46,9 +46,9 @@ ViewerController::ViewerController(const ViewerConfig& cfg, std::function<void()
   if (cfg_.layout_given) layout_mode_ = cfg_.options.layout == Layout::redundant ? LayoutMode::redundant : LayoutMode::plain;
 }
 
-// The render thread reads only its requests' snapshots, but it calls `wake`, which may reach
+// The render loop reads only its views' snapshots, but it calls `wake`, which may reach
 // the shell: stop it first.
-ViewerController::~ViewerController() { renderer_.reset(); }
+ViewerController::~ViewerController() { loop_.reset(); }
 
 // [SECTION] Volume and load state
 
@@ -163,23 +163,29 @@ void ViewerController::toggle_ortho() { arcball_.ortho = !arcball_.ortho, reques
 
 void ViewerController::set_view_size(int w, int h) { view_px_w_ = w, view_px_h_ = h; }
 
+void ViewerController::set_governor(const GovernorSettings& g) {
+  governor_ = g;
+  if (loop_) loop_->set_governor(g);
+}
+
 void ViewerController::rotate(double x0, double y0, double x1, double y1) {
   arcball_.drag(x0, y0, x1, y1);
-  dragging_view_ = true, last_drag_move_ = Clock::now(), request_dirty_ = true;
+  dragging_view_ = true, request_dirty_ = true;
   note_input();
 }
 
 void ViewerController::pan(double dx, double dy) {
   arcball_.pan(dx, dy);
-  dragging_view_ = true, last_drag_move_ = Clock::now(), request_dirty_ = true;
+  dragging_view_ = true, request_dirty_ = true;
   note_input();
 }
 
-void ViewerController::zoom(double wheel_steps) { arcball_.zoom_by(wheel_steps), request_dirty_ = true, note_input(); }
-
-void ViewerController::end_drag() {
-  if (dragging_view_) dragging_view_ = false, request_dirty_ = true;  // refine at full size
+void ViewerController::zoom(double wheel_steps) {
+  arcball_.zoom_by(wheel_steps), request_dirty_ = true, wheel_since_send_ = true;
+  note_input();
 }
+
+void ViewerController::end_drag() { dragging_view_ = false; }
 
 // [SECTION] Snapshot and requests
 
@@ -204,33 +210,58 @@ void ViewerController::rebuild_scene() {
   request_dirty_ = true;
 }
 
-void ViewerController::submit_if_needed() {
-  if (!renderer_ || !scene_.scene || view_px_w_ <= 0 || view_px_h_ <= 0) return;
-  // Half resolution while the pointer drags the view; full again once it rests or lets go.
-  const RenderSize size =
-      render_size(view_px_w_, view_px_h_, resolution_, half_res_drag_, dragging_view_, seconds_since(last_drag_move_));
-  if (!request_dirty_ && size.width == submitted_w_ && size.height == submitted_h_) return;
-  const Camera camera = arcball_.camera(volume_->volume->volume().bounding_radius());
-  renderer_->submit(make_render_request(scene_.scene, scene_built_params_.method, options_, size, camera, next_tag_++));
-  submitted_tag_ = next_tag_ - 1;
-  submitted_w_ = size.width, submitted_h_ = size.height;
-  submitted_reduced_ = size.reduced;
-  request_dirty_ = false;
-  Submission& sub = submissions_[next_submission_++ % submissions_.size()];
-  sub.tag = submitted_tag_, sub.input_ms = last_input_ms_;
-  sub.scale = double(size.width) / view_px_w_, sub.step = scene_built_params_.step;
-  sub.pass = size.reduced ? "interactive" : "final";
+ViewState ViewerController::make_view() {
+  ViewState v;
+  v.scene = scene_.scene;
+  v.camera = arcball_.camera(volume_->volume->volume().bounding_radius());
+  v.options = options_;
+  v.options.method = scene_built_params_.method;
+  v.options.nominal = false;  // the viewer shows no nominal sample count
+  v.view_w = view_px_w_, v.view_h = view_px_h_;
+  v.resolution = resolution_;
+  v.tag = next_tag_++;
+  return v;
+}
+
+void ViewerController::send_view() {
+  if (!loop_ || !scene_.scene || view_px_w_ <= 0 || view_px_h_ <= 0) return;
+  const bool held = dragging_view_ || widget_held_;
+  const bool changed = request_dirty_ || view_px_w_ != sent_w_ || view_px_h_ != sent_h_ || resolution_ != sent_resolution_;
+  if (!changed) {
+    // The drag or the widget was let go with nothing new to show: the interaction ends on the
+    // view already sent, and the loop refines it.
+    if (interacting_ && !held) loop_->interact(InputPhase::end, sent_view_, ms_since_start()), interacting_ = false;
+    return;
+  }
+  sent_view_ = make_view();
+  if (input_since_send_ && (held || wheel_since_send_)) {
+    loop_->interact(interacting_ ? InputPhase::move : InputPhase::start, sent_view_, last_input_ms_);
+    // A wheel step needs no end: the loop takes a pause in input as the release.
+    interacting_ = held;
+  } else if (interacting_) {
+    loop_->interact(InputPhase::end, sent_view_, input_since_send_ ? last_input_ms_ : ms_since_start());
+    interacting_ = false;
+  } else {
+    loop_->set_view(sent_view_);
+  }
+  submitted_tag_ = sent_view_.tag;
+  sent_w_ = view_px_w_, sent_h_ = view_px_h_, sent_resolution_ = resolution_;
+  request_dirty_ = false, input_since_send_ = false, wheel_since_send_ = false;
 }
 
 void ViewerController::update() {
   rebuild_scene();
   const uint64_t before = submitted_tag_;
-  submit_if_needed();
-  sent_this_frame_ = submitted_tag_ != before;
-  if (!renderer_) return;
-  PublishedFrame p = renderer_->latest();
+  const bool was_interacting = interacting_;
+  send_view();
+  sent_this_frame_ = submitted_tag_ != before || was_interacting != interacting_;
+  if (!loop_) return;
+  DisplayFrame p = loop_->latest();
   if (p.serial != shown_serial_ || !shown_.frame) {
-    if (p.frame && (p.frame != shown_.frame || shown_serial_ == 0)) display_dirty_ = true, frame_to_log_ = true;
+    if (p.frame && (p.frame != shown_.frame || shown_serial_ == 0)) display_dirty_ = true;
+    // A new publication is a new displayed frame even when its image is the one on screen (a
+    // governed frame at full quality republished as final).
+    if (p.frame) frame_to_log_ = true;
     shown_ = std::move(p);
     shown_serial_ = shown_.serial;
   }
@@ -239,16 +270,17 @@ void ViewerController::update() {
 bool ViewerController::take_display_change() { return std::exchange(display_dirty_, false) && shown_.frame; }
 
 bool ViewerController::frame_complete() const {
-  return volume_ && !loader_.loading() && shown_.frame && shown_.tag == submitted_tag_ && !submitted_reduced_ &&
+  return volume_ && !loader_.loading() && shown_.frame && shown_.tag == submitted_tag_ && shown_.pass == Pass::final &&
          !render_busy() && !request_dirty_;
 }
 
-bool ViewerController::needs_redraw() const { return request_dirty_ || display_dirty_ || sent_this_frame_; }
+bool ViewerController::needs_redraw() const {
+  return request_dirty_ || display_dirty_ || sent_this_frame_ || (interacting_ && !dragging_view_ && !widget_held_);
+}
 
 double ViewerController::next_wake_seconds(bool text_input) const {
   double t = 10;
   if (loader_.loading()) t = std::min(t, 0.1);
-  if (dragging_view_ && submitted_reduced_) t = std::min(t, std::max(0.01, kDragRestSeconds - seconds_since(last_drag_move_)));
   if (!status_message_.empty()) {
     const double left = 4 - seconds_since(status_message_t_);
     if (left > 0) t = std::min(t, left + 0.01);
@@ -260,20 +292,20 @@ double ViewerController::next_wake_seconds(bool text_input) const {
 // [SECTION] Frame log
 
 double ViewerController::ms_since_start() const {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start_).count();
+  return loop_ ? loop_->now_ms() : std::chrono::duration<double, std::milli>(Clock::now() - start_).count();
 }
 
 void ViewerController::frame_displayed() {
   if (!std::exchange(frame_to_log_, false) || !frame_log_.is_open() || !shown_.frame) return;
   FrameLogRow row;
   row.t_ms = ms_since_start();
-  row.render_ms = shown_.stats.ms;
-  for (const Submission& s : submissions_)
-    if (s.tag == shown_.tag && s.tag != 0) {
-      row.input_t_ms = s.input_ms, row.scale = s.scale, row.step = s.step, row.pass = s.pass;
-      break;
-    }
-  const uint64_t cancelled = renderer_ ? renderer_->cancelled_count() : logged_cancelled_;
+  if (shown_.input_t_ms >= 0) row.input_t_ms = shown_.input_t_ms;
+  row.render_ms = shown_.render_ms;
+  row.scale = shown_.scale;
+  row.step = shown_.step;
+  row.pass = pass_name(shown_.pass);
+  // Counted by the loop, so renders cancelled behind frames never displayed are counted too.
+  const uint64_t cancelled = loop_ ? loop_->cancelled_count() : logged_cancelled_;
   row.cancelled = cancelled - logged_cancelled_;
   logged_cancelled_ = cancelled;
   frame_log_.write(row);

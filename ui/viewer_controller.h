@@ -4,8 +4,11 @@
 // draw it and call its methods; the window shell (viewer_app.cpp) owns the window and GL. Tests
 // drive it headless (tests/ui_viewer_controller_test.cpp).
 //
-// One UI thread calls every method; the loader and the render thread hand their results over
-// through poll() and update().
+// One UI thread calls every method; the loader and the render loop (render_loop.h: governed
+// frames while the user interacts, progressive refinement after) hand their results over through
+// poll() and update(). Input reaches the loop as events with timestamps: a view drag, the wheel,
+// and any edit made while a widget is held (a TF point, the threshold or sample distance slider)
+// are interactions; other changes refine at once.
 #pragma once
 
 #include <array>
@@ -25,8 +28,7 @@
 #include "io/volume_io.h"
 #include "render.h"
 #include "render_settings.h"
-#include "render_size.h"
-#include "render_thread.h"
+#include "render_loop.h"
 #include "scene_builder.h"
 #include "tf_editor_model.h"
 #include "transfer_function.h"
@@ -86,7 +88,7 @@ class ViewerController {
  public:
   using Clock = std::chrono::steady_clock;
 
-  // wake runs on the render thread after each published frame (the shell wakes its event loop).
+  // wake runs on the render loop's thread after each published frame (the shell wakes its event loop).
   // Throws Error when the --frame-log file cannot be created.
   explicit ViewerController(const ViewerConfig& cfg, std::function<void()> wake = {});
   ~ViewerController();
@@ -120,7 +122,9 @@ class ViewerController {
   RenderOptions& options() { return options_; }
   const RenderOptions& options() const { return options_; }
   float& resolution() { return resolution_; }
-  bool& half_res_drag() { return half_res_drag_; }
+  // The frame-time governor (View menu: on/off, target 15/30/60 fps).
+  const GovernorSettings& governor() const { return governor_; }
+  void set_governor(const GovernorSettings& g);
   std::array<float, 3>& background() { return background_; }
   int& preset() { return preset_; }
   // The voxel layout control: automatic (by memory, see choose_layout), plain or redundant.
@@ -132,7 +136,7 @@ class ViewerController {
   // Camera edits (menu, keys, panel): each asks for a new frame.
   void reset_view();
   void toggle_ortho();
-  void camera_changed() { request_dirty_ = true; }
+  void camera_changed() { request_dirty_ = true, note_input(); }
   // The view's size in framebuffer pixels (the render target follows it).
   void set_view_size(int w, int h);
   int view_width() const { return view_px_w_; }
@@ -141,44 +145,47 @@ class ViewerController {
   void rotate(double x0, double y0, double x1, double y1);
   void pan(double dx, double dy);
   void zoom(double wheel_steps);
-  // The pointer let go of the view (the next frame is full size).
+  // The pointer let go of the view: the interaction ends, refinement starts.
   void end_drag();
+  // Whether a widget is held this UI frame (the shell reports ImGui's active item): edits made
+  // while one is held are an interaction, its release ends it.
+  void set_widget_held(bool held) { widget_held_ = held; }
   bool dragging() const { return dragging_view_; }
   // The background changed: the display recomposites the frame on screen.
   void background_changed() { display_dirty_ = true; }
 
   // [SECTION] What to render next, and what is on screen
   // Once per UI frame, after the panels: rebuilds the snapshot if the TF or a scene setting
-  // changed, submits a request if anything the image depends on changed, takes the newest frame.
+  // changed, sends the render loop the new view (as input or as a plain change) if anything the
+  // image depends on changed, takes the newest frame.
   void update();
   // True once per change of what the display must show (a new frame, or a new background).
   bool take_display_change();
-  const PublishedFrame& shown() const { return shown_; }
+  const DisplayFrame& shown() const { return shown_; }
   const BuiltScene& scene() const { return scene_; }
   const SceneParams& built_params() const { return scene_built_params_; }
   const std::string& scene_error() const { return scene_error_; }
-  bool render_busy() const { return renderer_ && renderer_->busy(); }
-  // The frame on screen is the one for the newest request, full size, nothing pending.
+  bool render_busy() const { return loop_ && loop_->busy(); }
+  // The frame on screen is the final image of the newest view, nothing pending.
   bool frame_complete() const;
-  // A half-resolution preview is what was last asked for (the corner says so).
-  bool preview() const { return submitted_reduced_; }
-  // Something the next UI frame must draw or send now: an edit not yet submitted, a new frame
-  // to show, a request just sent (the corner says so). A frame in flight alone is not: its
-  // publication wakes the shell.
+  // Something the next UI frame must draw or send now: an edit not yet sent, a new frame to
+  // show, a view just sent, an interaction that may have ended. A frame in flight alone is not:
+  // its publication wakes the shell.
   bool needs_redraw() const;
-  // How long the shell may sleep without input: until the loading bar moves, a resting drag
-  // turns full size, the status message expires, or a text cursor blinks; else 10 s.
+  // How long the shell may sleep without input: until the loading bar moves, the status
+  // message expires, or a text cursor blinks; else 10 s.
   double next_wake_seconds(bool text_input) const;
-  // Blocks until the render thread is idle (tests); false on timeout.
-  bool wait_render_idle(double timeout_s) const { return !renderer_ || renderer_->wait_idle(timeout_s); }
-  // Stops the render thread (and its wake calls) before the shell closes the window; nothing
+  // Blocks until the newest view's final image is published (tests); false on timeout.
+  bool wait_render_idle(double timeout_s) const { return !loop_ || loop_->wait_final(timeout_s); }
+  // Stops the render loop (and its wake calls) before the shell closes the window; nothing
   // renders after it.
-  void shutdown() { renderer_.reset(); }
+  void shutdown() { loop_.reset(); }
 
   // [SECTION] Frame log
   // After the shell has put the UI frame on screen: a --frame-log row if it shows a new frame.
   void frame_displayed();
-  // Milliseconds since the viewer started (the frame log's clock).
+  // Milliseconds since the viewer started (the render loop's clock: the frame log's input and
+  // display times are on it).
   double ms_since_start() const;
 
   // [SECTION] Files: sessions, TFs, renders
@@ -216,9 +223,10 @@ class ViewerController {
   void install(LoadedVolume v);
   void apply_session(const Session& s);
   void rebuild_scene();
-  void submit_if_needed();
+  void send_view();
+  ViewState make_view();
   // Something the image depends on changed by the user's hand (the frame log's input time).
-  void note_input() { last_input_ms_ = ms_since_start(); }
+  void note_input() { last_input_ms_ = ms_since_start(), input_since_send_ = true; }
 
   ViewerConfig cfg_;
   VolumeLoader loader_;
@@ -233,7 +241,7 @@ class ViewerController {
   RenderOptions options_;
   std::array<float, 3> background_;
   float resolution_ = 1.0f;  // render resolution relative to the view's pixels
-  bool half_res_drag_ = true;
+  GovernorSettings governor_;
   int preset_ = 0;
   LayoutMode layout_mode_ = LayoutMode::automatic;
   uint64_t ram_bytes_ = physical_memory_bytes();
@@ -250,15 +258,18 @@ class ViewerController {
 
   // Requests and the frame on screen.
   uint64_t next_tag_ = 1, submitted_tag_ = 0;
-  int submitted_w_ = 0, submitted_h_ = 0;
-  bool submitted_reduced_ = false;
+  int sent_w_ = 0, sent_h_ = 0;
+  float sent_resolution_ = 0;
+  ViewState sent_view_;
   uint64_t shown_serial_ = 0;
-  PublishedFrame shown_;
+  DisplayFrame shown_;
   bool display_dirty_ = false;
   bool sent_this_frame_ = false;  // the UI frame that sends a request is drawn once more
   int view_px_w_ = 0, view_px_h_ = 0;
-  bool dragging_view_ = false;
-  Clock::time_point last_drag_move_ = Clock::now();
+  bool dragging_view_ = false, widget_held_ = false;
+  bool input_since_send_ = false;  // an input since the last view sent
+  bool interacting_ = false;       // an interaction was started and not ended
+  bool wheel_since_send_ = false;  // a wheel step: input the loop ends itself (no move for kRestMs)
 
   DialogState dialogs_;
   std::string status_message_;
@@ -266,16 +277,7 @@ class ViewerController {
   std::string window_shot_path_;
   bool quit_ = false;
 
-  // What each recent request was, for the frame log row of the frame that answers it.
-  struct Submission {
-    uint64_t tag = 0;
-    std::optional<double> input_ms;
-    double scale = 1, step = 0;
-    const char* pass = "final";
-  };
-  std::array<Submission, 16> submissions_{};
-  size_t next_submission_ = 0;
-  std::optional<double> last_input_ms_;
+  double last_input_ms_ = -1;
   bool frame_to_log_ = false;
   uint64_t logged_cancelled_ = 0;
   FrameLog frame_log_;
@@ -284,7 +286,7 @@ class ViewerController {
   Clock::time_point start_ = Clock::now();
   int exit_code_ = -1;
 
-  std::unique_ptr<RenderThread> renderer_;  // last: stops first, before the state it reads
+  std::unique_ptr<RenderLoop> loop_;  // last: stops first, before the state it reads
 };
 
 }  // namespace tauview::ui

@@ -6,6 +6,7 @@
 #include <GLFW/glfw3.h>
 
 #include <cstdio>
+#include <string>
 
 #include "gl_loader.h"
 #include "thread_pool.h"
@@ -58,7 +59,16 @@ void draw_menu_bar(ViewerController& c, PanelState& p) {
     if (ImGui::MenuItem("Reset view", "R")) c.reset_view();
     if (ImGui::MenuItem("Orthographic", "O", c.arcball().ortho)) c.toggle_ortho();
     ImGui::MenuItem("Log-scale histogram", "L", &p.tf_view.log_histogram);
-    ImGui::MenuItem("Half resolution while dragging", nullptr, &c.half_res_drag());
+    // The frame-time governor: while interacting, the render scale (then the sample distance)
+    // adapts to keep the target frame rate; off, every frame is full quality.
+    GovernorSettings g = c.governor();
+    if (ImGui::MenuItem("Adaptive quality while interacting", nullptr, g.enabled)) g.enabled = !g.enabled, c.set_governor(g);
+    if (ImGui::BeginMenu("Target frame rate", g.enabled)) {
+      for (int fps : {15, 30, 60})
+        if (ImGui::MenuItem((std::to_string(fps) + " fps").c_str(), nullptr, g.target_fps == fps))
+          g.target_fps = fps, c.set_governor(g);
+      ImGui::EndMenu();
+    }
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {

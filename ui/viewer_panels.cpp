@@ -5,6 +5,7 @@
 // [SECTION] Status line
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "render_settings.h"
@@ -173,7 +174,6 @@ void draw_render_section(ViewerController& c) {
   int pct = resolution_percent(c.resolution());
   if (ImGui::SliderInt("Resolution", &pct, 25, 100, "%d%%"))
     c.resolution() = resolution_from_percent(pct), c.camera_changed();
-  ImGui::Checkbox("Half resolution while dragging", &c.half_res_drag());
   if (ImGui::ColorEdit3("Background", c.background().data(), ImGuiColorEditFlags_NoInputs)) c.background_changed();
   ImGui::PopItemWidth();
 }
@@ -265,9 +265,14 @@ void draw_view(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size, ImTe
     ImGui::ProgressBar(float(c.load_progress()), ImVec2(300 * p.ui_scale, 0), ("Loading " + c.loading_spec()).c_str());
     ImGui::PopItemWidth();
   }
-  if (c.render_busy() || c.preview()) {
-    const char* text = c.preview() ? "preview" : "rendering";
-    dl->AddText(ImVec2(p0.x + pad, p0.y + pad), IM_COL32(255, 255, 255, 150), text);
+  // What the image on screen is: a governed frame while interacting, a refinement pass (the
+  // share of pixels cast so far), or the final image.
+  if (const DisplayFrame& f = c.shown(); f.frame) {
+    char text[64];
+    if (f.pass == Pass::interactive) std::snprintf(text, sizeof text, "interactive %.0f%%", 100 * f.scale);
+    else if (f.pass == Pass::refine) std::snprintf(text, sizeof text, "refining %.0f%%", 100 * f.exact_fraction);
+    else std::snprintf(text, sizeof text, c.render_busy() ? "rendering" : "final");
+    dl->AddText(ImVec2(p0.x + pad, p0.y + pad), IM_COL32(255, 255, 255, f.pass == Pass::final ? 90 : 160), text);
   }
   if (!c.shown().error.empty())
     dl->AddText(ImVec2(p0.x + pad, p0.y + size.y - pad - ImGui::GetFontSize()), IM_COL32(255, 110, 100, 255),
@@ -293,7 +298,7 @@ void draw_status(ViewerController& c, const PanelState& p, ImVec2 pos, ImVec2 si
   if (c.shown().frame) {
     const RenderStats& st = c.shown().stats;
     StatusFigures f;
-    f.ms = st.ms, f.ui_fps = p.ui_fps, f.ui_ms = p.ui_ms, f.samples = st.samples;
+    f.ms = c.shown().render_ms, f.ui_fps = p.ui_fps, f.ui_ms = p.ui_ms, f.samples = st.samples;
     f.layout = c.options().layout;
     f.width = c.shown().frame->width, f.height = c.shown().frame->height;
     f.method = c.built_params().method, f.isa = st.isa;
