@@ -186,6 +186,10 @@ inline float sample_k(const KernelContext& c, const RaySetup& r, int k) {
 // slope of the summed table at the midpoint. Float rounding of T, divided by a tiny difference,
 // would otherwise dominate.
 inline constexpr float kMinDelta = 1.0f / 16.0f;
+// Shading (kernel_shading.h): below this |s_b - s_f| (table entries) the moment weight takes its
+// limit 1/2: the float cancellation in B grows as 1 / Delta^2, while the lighting changes little
+// within one entry.
+inline constexpr float kMinMomentDelta = 1.0f;
 
 // Linear interpolation in a table at coordinate u in [0, size-1].
 inline Rgba table_lerp(const Rgba* t, int size, float u) {

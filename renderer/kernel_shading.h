@@ -25,10 +25,6 @@
 
 namespace tauview {
 
-// Below this |s_b - s_f| (table entries) the moment weight takes its limit 1/2: the float
-// cancellation in B grows as 1 / Delta^2, while lighting changes little within one entry.
-inline constexpr float kMinMomentDelta = 1.0f;
-
 struct LitSample {
   float s = 0;
   float g[3] = {0, 0, 0};

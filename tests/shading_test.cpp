@@ -290,3 +290,67 @@ TEST(ShadingShell, InterpolatedAtLeastAsGoodAsConstant) {
 
 }  // namespace
 }  // namespace tauview
+
+namespace tauview {
+namespace {
+
+// [SECTION] SIMD kernels against the scalar shaded loop (every ISA this CPU runs)
+//
+// Metric: max per-channel absolute difference. The issue allows 1/255; the kernels perform the
+// scalar loop's float operations in its order (as the unshaded ones), so 1e-6 is asserted.
+
+Volume to_u16_shading(const Volume& v8) {
+  Volume v = v8;
+  v.is16 = true;
+  v.source_type = SampleType::u16;
+  v.data16.resize(v8.data8.size());
+  for (size_t i = 0; i < v8.data8.size(); ++i) v.data16[i] = uint16_t(v8.data8[i] * 257 + (i % 5) * 13);
+  v.data8.clear();
+  v.value_scale = 1.0 / 257.0;
+  return v;
+}
+
+TEST(ShadingSimd, EveryIsaMatchesScalar) {
+  const auto ml = prepare(make_builtin("marschner-lobb"));
+  const auto ml16 = prepare(to_u16_shading(make_builtin("marschner-lobb")));
+  const auto spheres = test::spheres();
+  const TransferFunction tf = parse_tf(kTf, "tf");
+  int tested = 0;
+  for (Isa isa : {Isa::sse4, Isa::avx2, Isa::avx512}) {
+    if (!isa_available(isa)) continue;
+    for (Method m : kTableMethods)
+      for (int vol = 0; vol < 3; ++vol) {
+        const auto& pv = vol == 0 ? ml : vol == 1 ? ml16 : spheres;
+        OrbitParams op;
+        op.azimuth_deg = 20 + 15 * vol, op.elevation_deg = 10, op.ortho = vol == 1;
+        const Camera cam = orbit_camera(op, pv->volume().bounding_radius());
+        for (auto seg : {SegmentLighting::interpolated, SegmentLighting::constant}) {
+          const double d = vol == 2 ? 0.9 : 0.45;
+          const int size = vol == 1 && m != Method::preint_full ? 1024 : 256;
+          Scene s = make_scene(pv, tf, m, d, vol == 2 ? std::optional<double>(70.0) : std::nullopt, std::nullopt,
+                               size, true);
+          RenderOptions o = opts(m, 37, 29);
+          o.ert = vol == 2 ? 0.004f : 0.0f;
+          o.shading = lit();
+          o.shading.segments = seg;
+          if (vol == 1) o.shading.headlight = false, o.shading.light_azimuth = 120, o.shading.light_elevation = -20;
+          const Frame want = test::render(s, cam, o);
+          o.isa = isa;
+          const Frame got = test::render(s, cam, o);
+          o.ess = false;
+          const Frame got_no_ess = test::render(s, cam, o);
+          const std::string name = std::string(isa_name(isa)) + "_" + method_name(m) + "_" + std::to_string(vol) +
+                                   (seg == SegmentLighting::constant ? "_constant" : "");
+          const float diff = compare(got, want).max;
+          if (diff > 1e-6f) test::write_failure_images("shading_" + name, got, want);
+          EXPECT_LE(diff, 1e-6f) << name;
+          EXPECT_TRUE(identical(got, got_no_ess)) << name << " ESS on/off";
+          ++tested;
+        }
+      }
+  }
+  if (!tested) GTEST_SKIP() << "no SIMD kernel on this CPU";
+}
+
+}  // namespace
+}  // namespace tauview

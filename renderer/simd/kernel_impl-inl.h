@@ -6,6 +6,7 @@
 // [SECTION] Classification helpers (table rows, four-line alpha, vector exp)
 // [SECTION] Ray set-up without ESS, W lanes at once
 // [SECTION] Packet loop
+// [SECTION] Shaded packet loop (kernel_shaded-inl.h)
 // [SECTION] Tile entry and dispatch
 //
 // Semantics are exactly kernel.h's scalar reference: the same sample positions t0 + k d, the
@@ -603,6 +604,8 @@ void run_tile_store(const KernelContext& c, const KernelTables& kt, const Tile& 
   else run_tile<Mth, Store::plain16>(c, kt, t, out, st);
 }
 
+#include "kernel_shaded-inl.h"
+
 }  // namespace
 
 // [SECTION] Tile entry and dispatch
@@ -612,8 +615,22 @@ void tile(const KernelContext& c, const Tile& t, float* out, TileStats& st) {
   const bool tables_ok = c.opts.method == Method::standard ? kt.point != nullptr && kt.color_tau != nullptr
                          : c.opts.method == Method::preint_full ? kt.full != nullptr && kt.summed != nullptr
                                                                : kt.summed != nullptr;
-  if (!tables_ok || kt.size < 2 || !simd::indices_fit(c) || c.shade) {
+  // Shaded frames need the precomputed gradients (the cell-gradient fallback is scalar only)
+  // and, for the pre-integrated methods, the moment table.
+  const bool shade_ok = !c.shade || ((c.shaded8 || c.shaded16) && (c.opts.method == Method::standard || kt.moment));
+  if (!tables_ok || kt.size < 2 || !simd::indices_fit(c) || !shade_ok) {
     tile_scalar(c, t, out, st);
+    return;
+  }
+  if (c.shade) {
+    switch (c.opts.method) {
+      case Method::standard: run_tile_shaded_store<Method::standard>(c, kt, t, out, st); break;
+      case Method::preint: run_tile_shaded_store<Method::preint>(c, kt, t, out, st); break;
+      case Method::preint_simple: run_tile_shaded_store<Method::preint_simple>(c, kt, t, out, st); break;
+      case Method::preint_exact: run_tile_shaded_store<Method::preint_exact>(c, kt, t, out, st); break;
+      case Method::preint_full: run_tile_shaded_store<Method::preint_full>(c, kt, t, out, st); break;
+      default: tile_scalar(c, t, out, st); break;
+    }
     return;
   }
   switch (c.opts.method) {

@@ -15,6 +15,7 @@ KernelTables kernel_tables(const KernelContext& c) {
   k.point = t.point.empty() ? nullptr : &t.point[0].r;
   k.color_tau = t.color_tau.empty() ? nullptr : &t.color_tau[0].r;
   k.full = t.full.empty() ? nullptr : &t.full[0].r;
+  k.moment = t.moment.empty() ? nullptr : &t.moment[0].r;
   k.empty = c.ess && !c.ess->empty.empty() ? c.ess->empty.data() : nullptr;
   return k;
 }

@@ -18,6 +18,7 @@ struct KernelTables {
   const float* point = nullptr;
   const float* color_tau = nullptr;
   const float* full = nullptr;
+  const float* moment = nullptr;  // shading's first-moment table
   int size = 0;
   const uint8_t* empty = nullptr;  // ESS map (c.ess->empty), null when ESS is off
 };

@@ -1,0 +1,324 @@
+// The shaded packet loop of the SIMD kernels: kernel_shading.h's scalar reference on W lanes,
+// the same float operations in the same order (bit-identical, like the unshaded loop).
+// Included by kernel_impl-inl.h inside its anonymous namespace, after the unshaded loop, so it
+// shares the packet set-up, the ESS clipping and the table helpers. No include guard on purpose.
+//
+// [SECTION] Sampling with gradients (the shading layout: value + gradient per voxel)
+// [SECTION] The light model (lighting.h light_sample, pow01)
+// [SECTION] Shaded packet loop
+
+// [SECTION] Sampling with gradients
+
+enum class GStore { g8, g16 };  // PreparedVolume::shaded8 / shaded16
+
+// The two's-complement value of an unsigned field of `bits` bits held as a float.
+inline F signed_field(F u, float half, float full) { return u - sel(u >= fset(half), fset(full), fset(0.0f)); }
+
+template <GStore S>
+__attribute__((noinline)) void sample_grad_v(const Consts& k, F x, F y, F z, F& s, F g[3]) {
+  I ix, iy, iz;
+  F fx, fy, fz;
+  cell_pos_v(k, x, y, z, ix, iy, iz, fx, fy, fz);
+  const I one = iset(1);
+  const I base = (iz * k.ny + iy) * k.nx + ix;
+  const I off[8] = {base,        base + one,        base + k.sy,        base + k.sy + one,
+                    base + k.sz, base + k.sz + one, base + k.sz + k.sy, base + k.sz + k.sy + one};
+  F v[8], q[3][8];
+  for (int c = 0; c < 8; ++c) {
+    if constexpr (S == GStore::g8) {
+      // One 32-bit gather per corner: value, then the gradient's x, y, z as snorm8.
+      const I ff = iset(0xFF);
+      const I w = gather32<4>(k.data, off[c]);
+      v[c] = to_f(w & ff);
+      q[0][c] = signed_field(to_f(srl<8>(w) & ff), 128.0f, 256.0f);
+      q[1][c] = signed_field(to_f(srl<16>(w) & ff), 128.0f, 256.0f);
+      q[2][c] = signed_field(to_f(srl<24>(w)), 128.0f, 256.0f);
+    } else {
+      const I mask = iset(0xFFFF);
+      I lo, hi;
+      gather64(static_cast<const uint64_t*>(k.data), off[c], lo, hi);
+      v[c] = to_f(lo & mask);
+      q[0][c] = signed_field(to_f(srl<16>(lo)), 32768.0f, 65536.0f);
+      q[1][c] = signed_field(to_f(hi & mask), 32768.0f, 65536.0f);
+      q[2][c] = signed_field(to_f(srl<16>(hi)), 32768.0f, 65536.0f);
+    }
+  }
+  auto tri = [&](const F* c) {
+    const F c00 = lerpv(c[0], c[1], fx), c10 = lerpv(c[2], c[3], fx);
+    const F c01 = lerpv(c[4], c[5], fx), c11 = lerpv(c[6], c[7], fx);
+    const F c0 = lerpv(c00, c10, fy), c1 = lerpv(c01, c11, fy);
+    return lerpv(c0, c1, fz);
+  };
+  for (int a = 0; a < 3; ++a) g[a] = tri(q[a]);
+  const F sv = tri(v);
+  s = k.identity ? sv : vmin(vmax(sv * k.scale + k.offset, fset(0.0f)), k.top);
+}
+
+// [SECTION] The light model
+
+struct LightV {
+  F l[3], h[3], ka, kd, ks, p;
+};
+
+inline LightV make_light_v(const LightSetup& L) {
+  LightV v;
+  for (int a = 0; a < 3; ++a) v.l[a] = fset(L.l[a]), v.h[a] = fset(L.h[a]);
+  v.ka = fset(L.ka), v.kd = fset(L.kd), v.ks = fset(L.ks), v.p = fset(L.p);
+  return v;
+}
+
+// lighting.h exp2_neg().
+inline F exp2_neg_v(F y) {
+  y = vmax(y, fset(-126.0f));
+  const F n = round_near(y);
+  const F r = (y - n) * fset(0.693147180559945f);
+  F q = fset(1.0f / 720.0f);
+  q = q * r + fset(1.0f / 120.0f);
+  q = q * r + fset(1.0f / 24.0f);
+  q = q * r + fset(1.0f / 6.0f);
+  q = q * r + fset(0.5f);
+  q = q * r + fset(1.0f);
+  q = q * r + fset(1.0f);
+  return q * as_f(shl23(trunc_i(n) + iset(127)));
+}
+
+// lighting.h log2_pos().
+inline F log2_pos_v(F x) {
+  const I b = as_i(x);
+  I e = (srl<23>(b) & iset(0xFF)) + iset(-127);
+  F m = as_f((b & iset(0x7FFFFF)) + iset(0x3F800000));
+  const M big = m >= fset(1.41421356f);
+  m = sel(big, m * fset(0.5f), m);
+  e = sel(big, e + iset(1), e);
+  const F one = fset(1.0f);
+  const F t = (m - one) / (m + one), t2 = t * t;
+  F s = fset(1.0f / 9.0f);
+  s = s * t2 + fset(1.0f / 7.0f);
+  s = s * t2 + fset(1.0f / 5.0f);
+  s = s * t2 + fset(1.0f / 3.0f);
+  s = s * t2 + one;
+  return to_f(e) + fset(2.0f * 1.44269504088896341f) * (t * s);
+}
+
+// lighting.h light_sample().
+inline void light_v(const LightV& L, const F g[3], F& D, F& S) {
+  const F one = fset(1.0f);
+  const F g2 = (g[0] * g[0] + g[1] * g[1]) + g[2] * g[2];
+  const M has = fset(kMinGradient2) < g2;
+  const F inv = one / vsqrt(g2);
+  const F nl = vabs(((g[0] * L.l[0] + g[1] * L.l[1]) + g[2] * L.l[2]) * inv);
+  const F nh = vmin(vabs(((g[0] * L.h[0] + g[1] * L.h[1]) + g[2] * L.h[2]) * inv), one);
+  D = sel(has, L.ka + L.kd * nl, L.ka);
+  // pow01(): exactly 0 below the smallest normal float.
+  const F pw = sel(nh < fset(1.17549435e-38f), fset(0.0f), exp2_neg_v(L.p * log2_pos_v(nh)));
+  S = sel(has, L.ks * pw, fset(0.0f));
+}
+
+// A lit sample: value, gradient (for constant lighting) and lighting.
+struct LitV {
+  F s, g[3], D, S;
+};
+
+// [SECTION] Shaded packet loop
+
+// classify_segment_shaded() of a pre-integrated segment from its unlit average e = A (eq. 1/2,
+// from preint_pair_v) and alpha: the lit colour, frac = the segment's fraction of a step
+// (nullptr: 1, no multiplication, as x * 1 = x).
+inline void lit_preint_v(const F A[4], const F mf[4], const F mb[4], F sf, F sb, F alpha, F Df, F Db, F Sf, F Sb,
+                         const F* frac, F out[3]) {
+  const F zero = fset(0.0f), half = fset(0.5f);
+  const F delta = sb - sf;
+  const M small = vabs(delta) < fset(kMinMomentDelta);
+  const F inv = fset(1.0f) / delta;
+  F B[4];
+  for (int ch = 0; ch < 4; ++ch) {
+    const F b = vmin(vmax(((mb[ch] - mf[ch]) * inv - sf * A[ch]) * inv, zero), A[ch]);
+    B[ch] = sel(small, A[ch] * half, b);
+  }
+  const F w = sel(zero < A[3], B[3] / A[3], half);
+  const F spec = alpha * (Sf + w * (Sb - Sf));
+  for (int ch = 0; ch < 3; ++ch) {
+    F c = (A[ch] - B[ch]) * Df + B[ch] * Db;
+    if (frac) c = c * *frac;
+    out[ch] = c + spec;
+  }
+}
+
+template <Method Mth, GStore S>
+void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile& tile, float* out, TileStats& stats) {
+  Consts k = make_consts(c);
+  k.data = S == GStore::g8 ? static_cast<const void*>(c.shaded8) : static_cast<const void*>(c.shaded16);
+  const LightV L = make_light_v(c.light);
+  const bool constant = c.opts.shading.segments == SegmentLighting::constant;
+  const F step = fset(c.step), ert = fset(c.ert), thr = fset(c.threshold);
+  const F one = fset(1.0f), zero = fset(0.0f), half = fset(0.5f);
+  const I size2 = iset(kt.size - 2), vsize = iset(kt.size), ione = iset(1);
+  PacketSetup ps;
+  alignas(64) float res_r[W], res_g[W], res_b[W], res_t[W];
+  uint64_t samples = 0;
+  double nominal = 0;
+  const int width = c.opts.width;
+  for (int py0 = tile.y0; py0 < tile.y1; py0 += kPacketH)
+    for (int px0 = tile.x0; px0 < tile.x1; px0 += kPacketW) {
+      if (!c.opts.nominal && block_is_clear(c, px0, py0)) ps.live = 0;
+      else if (c.camera.ortho) setup_packet<true>(c, kt.empty, px0, py0, tile, ps);
+      else setup_packet<false>(c, kt.empty, px0, py0, tile, ps);
+      const unsigned live = ps.live;
+      if (c.opts.nominal)
+        for (int l = 0; l < W; ++l) nominal += ps.nominal[l];
+      F cr = zero, cg = zero, cb = zero, trans = one;
+      if (live) {
+        const F vox = fload(ps.ox), voy = fload(ps.oy), voz = fload(ps.oz);
+        const F vdx = fload(ps.dx), vdy = fload(ps.dy), vdz = fload(ps.dz), vt0 = fload(ps.t0);
+        const I kend = iload(ps.k1);
+        I kk = iload(ps.k0);
+        M act = from_bits(live);
+        auto lit_at = [&](F x, F y, F z, LitV& o) {
+          sample_grad_v<S>(k, x, y, z, o.s, o.g);
+          light_v(L, o.g, o.D, o.S);
+        };
+        auto lit_k = [&](I ki, LitV& o) {
+          const F t = vt0 + to_f(ki) * step;
+          lit_at(vox + t * vdx, voy + t * vdy, voz + t * vdz, o);
+        };
+        auto composite = [&](M m, F er, F eg, F eb, F ea) {
+          cr = sel(m, cr + trans * er, cr);
+          cg = sel(m, cg + trans * eg, cg);
+          cb = sel(m, cb + trans * eb, cb);
+          trans = sel(m, trans * (one - ea), trans);
+        };
+        // The segment's end lighting: per sample (interpolated), or from the gradient sum.
+        auto ends = [&](const LitV& f, const LitV& b, F& Df, F& Db, F& Sf, F& Sb) {
+          if (constant) {
+            const F g[3] = {f.g[0] + b.g[0], f.g[1] + b.g[1], f.g[2] + b.g[2]};
+            light_v(L, g, Df, Sf);
+            Db = Df, Sb = Sf;
+          } else {
+            Df = f.D, Db = b.D, Sf = f.S, Sb = b.S;
+          }
+        };
+        LitV prev, cur, next;
+        lit_k(kk, prev);
+        samples += unsigned(__builtin_popcount(live));
+        SummedRead rp;  // summed-table read of prev.s, when prev_read
+        F mp[4];        // its moment-table read
+        bool prev_read = false;
+        lit_k(kk + ione, next);  // pipelined by one sample, as the unshaded loop
+        for (;;) {
+          kk = kk + ione;
+          act = act & (kk <= kend);
+          if (!any(act)) break;
+          cur = next;
+          lit_k(kk + ione, next);
+          samples += unsigned(__builtin_popcount(bits(act)));
+          const F s = cur.s;
+          if constexpr (Mth == Method::standard) {
+            const M m = act & (s >= thr);
+            if (any(m)) {
+              F e[4];
+              table_lerp_v(kt.point, size2, s, e);
+              composite(m, e[0] * cur.D + e[3] * cur.S, e[1] * cur.D + e[3] * cur.S, e[2] * cur.D + e[3] * cur.S,
+                        e[3]);
+            }
+          } else {
+            const F smax = vmax(prev.s, s);
+            const M m = act & (smax >= thr);
+            if (any(m)) {
+              F Df, Db, Sf, Sb;
+              ends(prev, cur, Df, Db, Sf, Sb);
+              if constexpr (Mth == Method::preint_full) {
+                I i = imin(trunc_i(prev.s), size2), j = imin(trunc_i(s), size2);
+                F fi = prev.s - to_f(i), fj = s - to_f(j);
+                I row = i * vsize + j;
+                F r0[8], r1[8];
+                rows8(kt.full, row, r0);
+                rows8(kt.full, row + vsize, r1);
+                F e[4];
+                for (int ch = 0; ch < 4; ++ch)
+                  e[ch] = lerpv(lerpv(r0[ch], r0[ch + 4], fj), lerpv(r1[ch], r1[ch + 4], fj), fi);
+                const F D = (Df + Db) * half, Sm = (Sf + Sb) * half;
+                composite(m, e[0] * D + e[3] * Sm, e[1] * D + e[3] * Sm, e[2] * D + e[3] * Sm, e[3]);
+              } else {
+                if (!prev_read) {
+                  summed_read_v(kt.summed, size2, prev.s, rp);
+                  table_lerp_v(kt.moment, size2, prev.s, mp);
+                }
+                SummedRead rc;
+                F mc[4];
+                summed_read_v(kt.summed, size2, s, rc);
+                table_lerp_v(kt.moment, size2, s, mc);
+                F A[4];
+                preint_pair_v(rp, rc, prev.s, s, size2, A);
+                const F alpha = segment_alpha_v<Mth>(A[3]);
+                F o[3];
+                lit_preint_v(A, mp, mc, prev.s, s, alpha, Df, Db, Sf, Sb, nullptr, o);
+                rp = rc, prev_read = true;
+                for (int ch = 0; ch < 4; ++ch) mp[ch] = mc[ch];
+                composite(m, o[0], o[1], o[2], alpha);
+              }
+            } else {
+              prev_read = false;
+            }
+          }
+          prev.s = sel(act, cur.s, prev.s);
+          for (int a = 0; a < 3; ++a) prev.g[a] = sel(act, cur.g[a], prev.g[a]);
+          prev.D = sel(act, cur.D, prev.D), prev.S = sel(act, cur.S, prev.S);
+          act = andnot(trans < ert, act);
+        }
+        {
+          // trace_tail_shaded().
+          const F tail = fload(ps.tail);
+          const I k_full = iload(ps.k_full);
+          const M tm = andnot(trans < ert, from_bits(live) & (kend <= k_full) & (k_full <= kend) & (zero < tail));
+          if (any(tm)) {
+            const F tt = fload(ps.t_tail);
+            LitV b;
+            lit_at(vox + tt * vdx, voy + tt * vdy, voz + tt * vdz, b);
+            samples += unsigned(__builtin_popcount(bits(tm)));
+            if constexpr (Mth == Method::standard) {
+              const M m = tm & (b.s >= thr);
+              if (any(m)) {
+                F ct[4];
+                table_lerp_v(kt.color_tau, size2, b.s, ct);
+                const F alpha = one_minus_exp_neg_v(ct[3] * tail);
+                const F er = ct[0] * alpha, eg = ct[1] * alpha, eb = ct[2] * alpha;
+                composite(m, er * b.D + alpha * b.S, eg * b.D + alpha * b.S, eb * b.D + alpha * b.S, alpha);
+              }
+            } else {
+              const M m = tm & (vmax(prev.s, b.s) >= thr);
+              if (any(m)) {
+                SummedRead r0, r1;
+                summed_read_v(kt.summed, size2, prev.s, r0);
+                summed_read_v(kt.summed, size2, b.s, r1);
+                F m0[4], m1[4], A[4];
+                table_lerp_v(kt.moment, size2, prev.s, m0);
+                table_lerp_v(kt.moment, size2, b.s, m1);
+                preint_pair_v(r0, r1, prev.s, b.s, size2, A);
+                const F alpha = segment_alpha_v<Mth>(A[3] * tail);
+                F Df, Db, Sf, Sb;
+                ends(prev, b, Df, Db, Sf, Sb);
+                F o[3];
+                lit_preint_v(A, m0, m1, prev.s, b.s, alpha, Df, Db, Sf, Sb, &tail, o);
+                composite(m, o[0], o[1], o[2], alpha);
+              }
+            }
+          }
+        }
+      }
+      fstore(res_r, cr), fstore(res_g, cg), fstore(res_b, cb), fstore(res_t, trans);
+      for (int l = 0; l < W; ++l) {
+        const int px = px0 + l % kPacketW, py = py0 + l / kPacketW;
+        if (px >= tile.x1 || py >= tile.y1) continue;
+        float* p = out + (size_t(py) * size_t(width) + size_t(px)) * 4;
+        p[0] = res_r[l], p[1] = res_g[l], p[2] = res_b[l], p[3] = 1.0f - res_t[l];
+      }
+    }
+  stats.samples += samples;
+  stats.nominal += nominal;
+}
+
+template <Method Mth>
+void run_tile_shaded_store(const KernelContext& c, const KernelTables& kt, const Tile& t, float* out, TileStats& st) {
+  if (c.shaded8) run_tile_shaded<Mth, GStore::g8>(c, kt, t, out, st);
+  else run_tile_shaded<Mth, GStore::g16>(c, kt, t, out, st);
+}
