@@ -157,7 +157,7 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
   alignas(64) float res_r[W], res_g[W], res_b[W], res_t[W];
   uint64_t samples = 0;
   double nominal = 0;
-  const int width = c.opts.width;
+  const int width = c.out_w;
   for (int py0 = tile.y0; py0 < tile.y1; py0 += kPacketH)
     for (int px0 = tile.x0; px0 < tile.x1; px0 += kPacketW) {
       if (!c.opts.nominal && block_is_clear(c, px0, py0)) ps.live = 0;
