@@ -1,5 +1,6 @@
 # The ParaView plugin's tests (TAUVIEW_PARAVIEW=ON), label `paraview`: pvbatch under a private
-# Xvfb (tests/paraview/xvfb.sh), one rank against `tauview render`, two ranks against one.
+# Xvfb (tests/paraview/xvfb.sh), one rank against `tauview render`, two ranks against one,
+# the GUI showing the representation.
 if(NOT TAUVIEW_PARAVIEW)
   return()
 endif()
@@ -26,10 +27,14 @@ add_test(NAME paraview_two_ranks
           --out ${pv_out}/two --compare ${pv_out}/one)
 # Four ranks are not in the suite: on this 2-core VM, 4 oversubscribed pvbatch ranks on one Xvfb
 # usually report "remote rendering not available" and hang (docs/paraview.md).
+# The ParaView GUI under Xvfb loads the plugin and shows the representation (screenshot:
+# paraview_out/gui/gui.png).
+find_program(TAUVIEW_PARAVIEW_GUI paraview REQUIRED)
+add_test(NAME paraview_gui COMMAND ${pv_dir}/gui_test.sh ${pv_plugin} ${pv_out}/gui ${pv_data})
 set_tests_properties(paraview_two_ranks PROPERTIES DEPENDS paraview_one_rank)
-set_tests_properties(paraview_one_rank paraview_two_ranks PROPERTIES LABELS "paraview" TIMEOUT 300
+set_tests_properties(paraview_one_rank paraview_two_ranks paraview_gui PROPERTIES LABELS "paraview" TIMEOUT 300
   # Both start an Xvfb and ParaView's engines: on 2 cores they run one at a time.
   RUN_SERIAL TRUE)
 if(NOT EXISTS ${pv_data})
-  set_tests_properties(paraview_one_rank paraview_two_ranks PROPERTIES DISABLED TRUE)
+  set_tests_properties(paraview_one_rank paraview_two_ranks paraview_gui PROPERTIES DISABLED TRUE)
 endif()
