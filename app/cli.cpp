@@ -247,6 +247,28 @@ void add_engine_options(Parser& p, RenderOptions& o) {
            [&o](const std::string& v) { o.layout = parse_layout(v); });
 }
 
+void add_shading_options(Parser& p, Shading& s) {
+  p.flag("--shade", "gradient lighting (Blinn-Phong, two-sided; off by default)", [&s] { s.on = true; });
+  auto coeff = [&p](const char* name, const char* help, double& out) {
+    p.option(name, "K", help, [&out, name](const std::string& v) {
+      out = to_double(v, name + 2);
+      if (!(out >= 0 && out <= 10)) throw Error(std::string(name) + " must be between 0 and 10");
+    });
+  };
+  coeff("--ambient", "ambient coefficient (default 0.1)", s.ambient);
+  coeff("--diffuse", "diffuse coefficient (default 0.7)", s.diffuse);
+  coeff("--specular", "specular coefficient (default 0.2)", s.specular);
+  p.option("--specular-power", "P", "specular power (default 10)", [&s](const std::string& v) {
+    s.specular_power = to_double(v, "specular-power");
+    if (!(s.specular_power >= 1 && s.specular_power <= 128)) throw Error("--specular-power must be between 1 and 128");
+  });
+  p.option("--light", "head|fixed:AZ,EL", "light: a headlight (default) or fixed in the scene, from AZ,EL degrees",
+           [&s](const std::string& v) { parse_light(v, s); });
+  p.option("--segment-lighting", "MODE", "pre-integrated segments: interpolated (default) | constant",
+           [&s](const std::string& v) { s.segments = parse_segment_lighting(v); });
+  p.on_session([&s](const Session& ses) { s = ses.shading; });
+}
+
 TransferFunction load_tf_or_default(const std::optional<std::string>& path, const Volume& v) {
   return path ? load_any_tf(*path, &v) : default_tf(v);
 }

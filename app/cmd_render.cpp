@@ -39,6 +39,7 @@ int cmd_render(const std::vector<std::string>& argv) {
   cli::add_scene_options(p, so);
   cli::add_camera_options(p, cam);
   cli::add_engine_options(p, opts);
+  cli::add_shading_options(p, opts.shading);
   if (!p.parse(argv)) return 0;
   if (p.positional.empty() && p.session) p.positional.push_back(p.session->volume);
   if (p.positional.size() != 1) throw Error("render needs exactly one VOLUME (a file or builtin:NAME)");
@@ -57,7 +58,7 @@ int cmd_render(const std::vector<std::string>& argv) {
   TransferFunction tf = cli::load_tf_or_default(so, vol);
   double radius = vol.bounding_radius();
   auto pv = std::make_shared<PreparedVolume>(std::move(vol));
-  Scene scene = make_scene(pv, tf, so.method, so.step, so.threshold, so.range, so.table_size);
+  Scene scene = make_scene(pv, tf, so.method, so.step, so.threshold, so.range, so.table_size, opts.shading.on);
   Camera camera = cli::read_camera(cam, radius);
   Frame frame;
   Renderer renderer(opts.threads);

@@ -17,8 +17,10 @@
 //                 the weight outside the segment); the specular adds alpha (S_f + w (S_b - S_f))
 //                 with w = B_T / A_T, the opacity's weight. |Delta| < kMinMomentDelta (and every
 //                 partial last segment of the same kind) takes the limit B = A / 2.
-//   preint-full:  the self-attenuated 2D table's {C, alpha} lit with the trapezoid weight 1/2
-//                 (C (D_f + D_b) / 2 + alpha (S_f + S_b) / 2) until a lit 2D table exists.
+//   preint-full:  the self-attenuated 2D table's {C, alpha} and its back-weighted companion
+//                 {C_b, alpha_b} (tables.h full_back): (C - C_b) D_f + C_b D_b + S_f (alpha -
+//                 alpha_b) + S_b alpha_b; a scene without the companion takes the trapezoid
+//                 C (D_f + D_b) / 2 + alpha (S_f + S_b) / 2. Its partial last segment is 1D.
 #pragma once
 
 #include "kernel.h"
@@ -123,8 +125,16 @@ inline bool classify_segment_shaded(const KernelContext& c, Method m, const LitS
     Db = Df, Sb = Sf;
   }
   if (m == Method::preint_full && frac == 1.0f) {
-    const float D = (Df + Db) * 0.5f, S = (Sf + Sb) * 0.5f;
-    out = {e.r * D + e.a * S, e.g * D + e.a * S, e.b * D + e.a * S, e.a};
+    if (c.tables->full_back.empty()) {  // no lit companion table: the trapezoid
+      const float D = (Df + Db) * 0.5f, S = (Sf + Sb) * 0.5f;
+      out = {e.r * D + e.a * S, e.g * D + e.a * S, e.b * D + e.a * S, e.a};
+      return true;
+    }
+    // Lum et al. with self-attenuation: the back-weighted 2D table (tables.h full_back).
+    const Rgba k = full_lookup(c.tables->full_back.data(), c.tables->size, f.s, b.s);
+    const float spec = Sf * (e.a - k.a) + Sb * k.a;
+    out = {(e.r - k.r) * Df + k.r * Db + spec, (e.g - k.g) * Df + k.g * Db + spec,
+           (e.b - k.b) * Df + k.b * Db + spec, e.a};
     return true;
   }
   // e = {A frac, alpha}: A again, for the moment weights.

@@ -78,6 +78,7 @@ Scene make_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFun
   p.window = window ? *window : default_window(volume->volume());
   p.full_table = method == Method::preint_full;
   p.moments = shade;
+  p.full_back_table = shade && method == Method::preint_full;  // its lit 2D companion
   auto tables = std::make_shared<BakedTables>(bake_for(tf, p, volume->volume()));
   s.ess = std::make_shared<EmptySpaceMap>(classify_macrocells(*volume, *tables));
   s.tables = std::move(tables);

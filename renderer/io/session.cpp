@@ -215,6 +215,22 @@ Session session_from_json(const Json& j, const std::string& what, const std::str
     if (v != 256 && v != 1024 && v != 4096) r.fail("table_size", "must be 256, 1024 or 4096");
     s.table_size = int(v);
   }
+  if (const Json* sh = j.find("shading"); sh && !sh->is_null()) {
+    if (!sh->is_object()) r.fail("shading", "must be an object");
+    Shading& l = s.shading;
+    if (const Json* o = sh->find("on")) l.on = r.boolean(*o, "shading.on");
+    if (const Json* v = sh->find("ambient")) l.ambient = r.number(*v, "shading.ambient");
+    if (const Json* v = sh->find("diffuse")) l.diffuse = r.number(*v, "shading.diffuse");
+    if (const Json* v = sh->find("specular")) l.specular = r.number(*v, "shading.specular");
+    if (const Json* v = sh->find("specular_power")) l.specular_power = r.number(*v, "shading.specular_power");
+    try {
+      if (const Json* v = sh->find("light")) parse_light(r.string(*v, "shading.light"), l);
+      if (const Json* v = sh->find("segments")) l.segments = parse_segment_lighting(r.string(*v, "shading.segments"));
+      validate(l);
+    } catch (const Error& e) {
+      throw Error(what + ": \"shading\": " + e.what());
+    }
+  }
   return s;
 }
 
@@ -262,6 +278,15 @@ Json session_to_json(const Session& s) {
     j.set("window", Json());
   }
   j.set("table_size", Json::number(s.table_size));
+  Json sh = Json::object();
+  sh.set("on", Json::boolean(s.shading.on));
+  sh.set("ambient", Json::number(s.shading.ambient));
+  sh.set("diffuse", Json::number(s.shading.diffuse));
+  sh.set("specular", Json::number(s.shading.specular));
+  sh.set("specular_power", Json::number(s.shading.specular_power));
+  sh.set("light", Json::string(light_name(s.shading)));
+  sh.set("segments", Json::string(segment_lighting_name(s.shading.segments)));
+  j.set("shading", std::move(sh));
   return j;
 }
 

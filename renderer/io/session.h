@@ -14,6 +14,7 @@
 #include <string>
 
 #include "../camera.h"
+#include "../lighting.h"
 #include "../tables.h"
 #include "../transfer_function.h"
 #include "volume_io.h"
@@ -45,6 +46,7 @@ struct Session {
   bool ess = true;
   std::optional<DataWindow> window;
   int table_size = 256;
+  Shading shading;  // "shading": {"on", "ambient", "diffuse", "specular", "specular_power", "light"}
 };
 
 // Throw Error("<path>: ...") naming the bad key and problem.

@@ -236,8 +236,19 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
                 F e[4];
                 for (int ch = 0; ch < 4; ++ch)
                   e[ch] = lerpv(lerpv(r0[ch], r0[ch + 4], fj), lerpv(r1[ch], r1[ch + 4], fj), fi);
-                const F D = (Df + Db) * half, Sm = (Sf + Sb) * half;
-                composite(m, e[0] * D + e[3] * Sm, e[1] * D + e[3] * Sm, e[2] * D + e[3] * Sm, e[3]);
+                if (kt.full_back) {
+                  F q0[8], q1[8], kb[4];
+                  rows8(kt.full_back, row, q0);
+                  rows8(kt.full_back, row + vsize, q1);
+                  for (int ch = 0; ch < 4; ++ch)
+                    kb[ch] = lerpv(lerpv(q0[ch], q0[ch + 4], fj), lerpv(q1[ch], q1[ch + 4], fj), fi);
+                  const F spec = Sf * (e[3] - kb[3]) + Sb * kb[3];
+                  composite(m, (e[0] - kb[0]) * Df + kb[0] * Db + spec, (e[1] - kb[1]) * Df + kb[1] * Db + spec,
+                            (e[2] - kb[2]) * Df + kb[2] * Db + spec, e[3]);
+                } else {
+                  const F D = (Df + Db) * half, Sm = (Sf + Sb) * half;
+                  composite(m, e[0] * D + e[3] * Sm, e[1] * D + e[3] * Sm, e[2] * D + e[3] * Sm, e[3]);
+                }
               } else {
                 if (!prev_read) {
                   summed_read_v(kt.summed, size2, prev.s, rp);

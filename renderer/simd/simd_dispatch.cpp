@@ -16,6 +16,7 @@ KernelTables kernel_tables(const KernelContext& c) {
   k.color_tau = t.color_tau.empty() ? nullptr : &t.color_tau[0].r;
   k.full = t.full.empty() ? nullptr : &t.full[0].r;
   k.moment = t.moment.empty() ? nullptr : &t.moment[0].r;
+  k.full_back = t.full_back.empty() ? nullptr : &t.full_back[0].r;
   k.empty = c.ess && !c.ess->empty.empty() ? c.ess->empty.data() : nullptr;
   return k;
 }

@@ -18,7 +18,8 @@ struct KernelTables {
   const float* point = nullptr;
   const float* color_tau = nullptr;
   const float* full = nullptr;
-  const float* moment = nullptr;  // shading's first-moment table
+  const float* moment = nullptr;     // shading's first-moment table
+  const float* full_back = nullptr;  // shaded preint-full's back-weighted 2D table
   int size = 0;
   const uint8_t* empty = nullptr;  // ESS map (c.ess->empty), null when ESS is off
 };
