@@ -20,6 +20,7 @@ def main():
     p.add_argument("--size", type=int, default=512)
     p.add_argument("--frames", type=int, default=8)
     p.add_argument("--step", type=float, default=1.0)
+    p.add_argument("--threads", type=int, default=0, help="tauview threads per rank (0: all cores)")
     args = p.parse_args()
     LoadPlugin(args.plugin, ns=globals())
     nx, ny, nz = (int(v) for v in args.dims.split(","))
@@ -73,6 +74,7 @@ def main():
     rep.Representation = "tauview Volume"
     rep.TauviewMethod = "preint"
     rep.TauviewSampleDistance = args.step
+    rep.TauviewThreads = args.threads
     tau = run("tauview preint d=%g" % args.step)
     rep.Representation = "Volume"
     rep.VolumeRenderingMode = "Ray Cast Only"  # vtkFixedPointVolumeRayCastMapper, the CPU one

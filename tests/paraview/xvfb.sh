@@ -1,12 +1,23 @@
 #!/usr/bin/env bash
 # Runs a command under a private Xvfb (Debian's ParaView is X11-only: pvbatch needs a display
-# even offscreen). -displayfd picks a free display, so parallel tests do not race for one.
+# even offscreen). -displayfd picks a free display, so parallel tests do not race for one; the
+# server is checked with xdpyinfo before use, and started afresh (up to 3 times) if it does not
+# answer.
 set -euo pipefail
 dir=$(mktemp -d)
-Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3>"$dir/display" 2>"$dir/xvfb.log" &
-xpid=$!
-trap 'kill $xpid 2>/dev/null || true; rm -rf "$dir"' EXIT
-for _ in $(seq 100); do [ -s "$dir/display" ] && break; sleep 0.1; done
-[ -s "$dir/display" ] || { echo "xvfb.sh: Xvfb did not start"; cat "$dir/xvfb.log"; exit 1; }
-export DISPLAY=":$(head -1 "$dir/display")"
+xpid=
+trap '[ -n "$xpid" ] && kill $xpid 2>/dev/null; rm -rf "$dir"' EXIT
+for attempt in 1 2 3; do
+  : > "$dir/display"
+  Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3>"$dir/display" 2>"$dir/xvfb.log" &
+  xpid=$!
+  for _ in $(seq 100); do [ -s "$dir/display" ] && break; sleep 0.1; done
+  if [ -s "$dir/display" ]; then
+    export DISPLAY=":$(head -1 "$dir/display")"
+    for _ in $(seq 50); do xdpyinfo >/dev/null 2>&1 && break 2; sleep 0.1; done
+  fi
+  kill $xpid 2>/dev/null || true
+  xpid=
+done
+if [ -z "$xpid" ]; then echo "xvfb.sh: Xvfb did not start"; cat "$dir/xvfb.log"; exit 1; fi
 "$@"
