@@ -100,3 +100,26 @@ TEST(Arcball, ZoomClampedAndPanFollowsThePointer) {
   Camera c = a.camera(1.0);
   EXPECT_LT(c.position.x, 0.0);
 }
+
+// The quaternion helpers (GLM underneath) against hand-worked rotations: 90 degrees about +z
+// takes +x to +y; the basis of a rotation gives back the rotation (up to sign); the identity is
+// the default.
+TEST(Arcball, QuaternionHelpersAgainstKnownRotations) {
+  EXPECT_EQ(Arcball{}.orientation, kIdentity);
+  const double pi = 3.14159265358979323846;
+  Quat qz = quat_from_axis_angle({0, 0, 2}, pi / 2);
+  expect_vec(rotate(qz, {1, 0, 0}), {0, 1, 0}, 1e-15);
+  expect_vec(rotate(qz, {0, 0, 3}), {0, 0, 3}, 1e-15);
+  EXPECT_NEAR(qz.w, std::cos(pi / 4), 1e-15);
+  EXPECT_NEAR(qz.z, std::sin(pi / 4), 1e-15);
+  for (auto [axis, angle] : {std::pair{Vec3{1, 2, 3}, 0.7}, {Vec3{-1, 0, 0.2}, 2.9}, {Vec3{0, 1, 0}, -3.1}}) {
+    Quat q = quat_from_axis_angle(axis, angle);
+    Quat b = quat_from_basis(rotate(q, {1, 0, 0}), rotate(q, {0, 1, 0}), rotate(q, {0, 0, 1}));
+    EXPECT_NEAR(std::abs(q.w * b.w + q.x * b.x + q.y * b.y + q.z * b.z), 1.0, 1e-12);
+    // q * conjugate(q) is the identity; rotating by q then by its conjugate gives the vector back.
+    Quat one = q * conjugate(q);
+    EXPECT_NEAR(one.w, 1, 1e-15);
+    expect_vec(rotate(conjugate(q), rotate(q, {0.3, -2, 5})), {0.3, -2, 5}, 1e-13);
+  }
+  EXPECT_EQ(normalized(Quat{0, 0, 0, 0}), kIdentity);
+}

@@ -3,47 +3,27 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/gtc/matrix_access.hpp>
+#include <glm/mat3x3.hpp>
+
 namespace tauview::ui {
 
-Quat operator*(const Quat& a, const Quat& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
-}
-Quat conjugate(const Quat& q) { return {q.w, -q.x, -q.y, -q.z}; }
+namespace {
+glm::dvec3 to_glm(Vec3 v) { return {v.x, v.y, v.z}; }
+Vec3 from_glm(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+}  // namespace
+
+Quat conjugate(const Quat& q) { return glm::conjugate(q); }
 Quat normalized(const Quat& q) {
-  double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-  return n > 0 ? Quat{q.w / n, q.x / n, q.y / n, q.z / n} : Quat{};
+  const double n = glm::length(q);
+  return n > 0 ? q / n : kIdentity;
 }
-Quat quat_from_axis_angle(Vec3 axis, double radians) {
-  Vec3 a = normalize(axis);
-  double s = std::sin(radians / 2);
-  return {std::cos(radians / 2), a.x * s, a.y * s, a.z * s};
-}
-Vec3 rotate(const Quat& q, Vec3 v) {
-  Quat r = q * Quat{0, v.x, v.y, v.z} * conjugate(q);
-  return {r.x, r.y, r.z};
-}
+Quat quat_from_axis_angle(Vec3 axis, double radians) { return glm::angleAxis(radians, glm::normalize(to_glm(axis))); }
+Vec3 rotate(const Quat& q, Vec3 v) { return from_glm(q * to_glm(v)); }
 
 Quat quat_from_basis(Vec3 c0, Vec3 c1, Vec3 c2) {
-  // Matrix m[row][col] with columns c0, c1, c2; the standard trace-based conversion.
-  double m00 = c0.x, m10 = c0.y, m20 = c0.z, m01 = c1.x, m11 = c1.y, m21 = c1.z, m02 = c2.x, m12 = c2.y,
-         m22 = c2.z;
-  double tr = m00 + m11 + m22;
-  Quat q;
-  if (tr > 0) {
-    double s = std::sqrt(tr + 1.0) * 2;
-    q = {0.25 * s, (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s};
-  } else if (m00 > m11 && m00 > m22) {
-    double s = std::sqrt(1.0 + m00 - m11 - m22) * 2;
-    q = {(m21 - m12) / s, 0.25 * s, (m01 + m10) / s, (m02 + m20) / s};
-  } else if (m11 > m22) {
-    double s = std::sqrt(1.0 + m11 - m00 - m22) * 2;
-    q = {(m02 - m20) / s, (m01 + m10) / s, 0.25 * s, (m12 + m21) / s};
-  } else {
-    double s = std::sqrt(1.0 + m22 - m00 - m11) * 2;
-    q = {(m10 - m01) / s, (m02 + m20) / s, (m12 + m21) / s, 0.25 * s};
-  }
-  return normalized(q);
+  // glm::dmat3 takes columns; quat_cast is the trace-based conversion.
+  return normalized(glm::quat_cast(glm::dmat3(to_glm(c0), to_glm(c1), to_glm(c2))));
 }
 
 Vec3 arcball_point(double x, double y) {

@@ -7,6 +7,7 @@
 // right).
 #pragma once
 
+#include <glm/gtc/quaternion.hpp>
 #include <optional>
 
 #include "camera.h"
@@ -14,11 +15,11 @@
 
 namespace tauview::ui {
 
-// Unit quaternion (w, x, y, z).
-struct Quat {
-  double w = 1, x = 0, y = 0, z = 0;
-};
-Quat operator*(const Quat& a, const Quat& b);
+// Unit quaternion, GLM's double-precision one: Quat{w, x, y, z}; q * r is the Hamilton product
+// (glm's operator*). Default construction gives the identity here (kIdentity), as GLM leaves it
+// uninitialised.
+using Quat = glm::dquat;
+inline constexpr Quat kIdentity{1, 0, 0, 0};
 Quat conjugate(const Quat& q);
 Quat normalized(const Quat& q);
 Quat quat_from_axis_angle(Vec3 axis, double radians);
@@ -29,7 +30,7 @@ Quat quat_from_basis(Vec3 col0, Vec3 col1, Vec3 col2);
 class Arcball {
  public:
   // orientation rotates camera space (right = +x, up = +y, backward = +z) into world space.
-  Quat orientation;
+  Quat orientation = kIdentity;
   double zoom = 1, fov_deg = 30, pan_x = 0, pan_y = 0;
   bool ortho = false;
 
