@@ -102,6 +102,51 @@ bool Parser::parse(const std::vector<std::string>& argv) {
   return true;
 }
 
+// [SECTION] X,Y,Z values (application policy: here, not in the renderer's io/)
+
+
+namespace {
+
+template <class T, class Parse>
+std::array<T, 3> parse3(const std::string& text, const std::string& what, Parse parse) {
+  std::array<T, 3> out{};
+  size_t pos = 0;
+  for (int i = 0; i < 3; ++i) {
+    size_t comma = text.find(',', pos);
+    std::string part = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    if (part.empty() || (i < 2 && comma == std::string::npos) || (i == 2 && comma != std::string::npos))
+      throw Error(what + ": expected three comma-separated values, got '" + text + "'");
+    if (!parse(part, out[size_t(i)])) throw Error(what + ": '" + part + "' is not a valid number");
+    pos = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::array<int64_t, 3> parse_dims(const std::string& text, const std::string& what) {
+  auto d = parse3<int64_t>(text, what, [](const std::string& s, int64_t& v) {
+    errno = 0;
+    char* end = nullptr;
+    long long x = std::strtoll(s.c_str(), &end, 10);
+    if (errno || *end || end == s.c_str()) return false;
+    v = x;
+    return true;
+  });
+  for (auto x : d)
+    if (x <= 0) throw Error(what + ": dimensions must be positive, got '" + text + "'");
+  return d;
+}
+
+Vec3 parse_vec3(const std::string& text, const std::string& what) {
+  auto a = parse3<double>(text, what, [](const std::string& s, double& v) {
+    char* end = nullptr;
+    v = std::strtod(s.c_str(), &end);
+    return *end == 0 && end != s.c_str() && std::isfinite(v);
+  });
+  return {a[0], a[1], a[2]};
+}
+
 double to_double(const std::string& text, const std::string& option) {
   char* end = nullptr;
   errno = 0;

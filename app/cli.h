@@ -68,6 +68,10 @@ class Parser {
   std::vector<std::function<void(const Session&)>> session_hooks_;
 };
 
+// "X,Y,Z" positive integers / "a,b,c" finite numbers. Throw Error naming `what`.
+std::array<int64_t, 3> parse_dims(const std::string& text, const std::string& what);
+Vec3 parse_vec3(const std::string& text, const std::string& what);
+
 double to_double(const std::string& text, const std::string& option);
 int to_int(const std::string& text, const std::string& option);
 std::array<float, 3> to_rgb(const std::string& text, const std::string& option);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli.h"
+#include "error.h"
 
 using tauview::cli::ConsoleProgress;
 
@@ -30,6 +31,19 @@ std::string drawn(const std::string& label, double delay_s, F&& f) {
 
 bool ends_with(const std::string& s, const std::string& e) {
   return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+
+// The X,Y,Z option values (app/cli.h).
+TEST(Parse, DimsAndVectors) {
+  EXPECT_EQ(tauview::cli::parse_dims("64,32,16", "--dims"), (std::array<int64_t, 3>{64, 32, 16}));
+  EXPECT_THROW(tauview::cli::parse_dims("64,32", "--dims"), tauview::Error);
+  EXPECT_THROW(tauview::cli::parse_dims("64,32,16,8", "--dims"), tauview::Error);
+  EXPECT_THROW(tauview::cli::parse_dims("64,x,16", "--dims"), tauview::Error);
+  EXPECT_THROW(tauview::cli::parse_dims("64,-1,16", "--dims"), tauview::Error);
+  EXPECT_THROW(tauview::cli::parse_dims("99999999999999999999,1,1", "--dims"), tauview::Error);
+  tauview::Vec3 s = tauview::cli::parse_vec3("1,0.5,2e0", "--spacing");
+  EXPECT_EQ(s.y, 0.5);
+  EXPECT_THROW(tauview::cli::parse_vec3("1,nan,2", "--spacing"), tauview::Error);
 }
 
 }  // namespace

@@ -185,17 +185,5 @@ TEST(SharedData, NeghipReads) {
   EXPECT_GT(r.max, 200);
 }
 
-TEST(Parse, DimsAndVectors) {
-  EXPECT_EQ(parse_dims("64,32,16", "--dims"), (std::array<int64_t, 3>{64, 32, 16}));
-  EXPECT_THROW(parse_dims("64,32", "--dims"), Error);
-  EXPECT_THROW(parse_dims("64,32,16,8", "--dims"), Error);
-  EXPECT_THROW(parse_dims("64,x,16", "--dims"), Error);
-  EXPECT_THROW(parse_dims("64,-1,16", "--dims"), Error);
-  EXPECT_THROW(parse_dims("99999999999999999999,1,1", "--dims"), Error);
-  Vec3 s = parse_vec3("1,0.5,2e0", "--spacing");
-  EXPECT_EQ(s.y, 0.5);
-  EXPECT_THROW(parse_vec3("1,nan,2", "--spacing"), Error);
-}
-
 }  // namespace
 }  // namespace tauview

@@ -82,9 +82,6 @@ uint64_t max_volume_bytes();
 // or absurd, or the product overflows or exceeds max_volume_bytes().
 uint64_t checked_volume_bytes(const std::array<int64_t, 3>& dims, int bytes_per_sample, const std::string& what);
 
-// Parses "X,Y,Z" integers / "a,b,c" numbers for command-line options. Throws Error naming `what`.
-std::array<int64_t, 3> parse_dims(const std::string& text, const std::string& what);
-Vec3 parse_vec3(const std::string& text, const std::string& what);
 
 // Rearranges the voxels so that the index axes follow the physical axes when `direction` is a
 // signed permutation (within 1e-3); records what it did in meta. Oblique matrices leave the volume
