@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Measures what the viewer adds to a frame, in a real window under Xvfb (1280x800): opens VOLUME,
-# re-renders the same view N times (the R key: reset view, a new full frame each time) and reads
-# each frame's render time from --frame-log; then the viewer's CPU use while idle. Prints the
+# renders N new views (the O key: perspective / orthographic, a new full frame each time) and reads
+# each frame's render time from --frame-log, drags for 2 s in the view (governed frames, then
+# refinement); then the viewer's CPU use while idle. Prints the
 # median render_ms, the idle CPU (% of one core) and where the screenshot is.
 # Usage: scripts/measure_viewer.sh TAUVIEW VOLUME OUTDIR [N] [extra viewer options...]
 set -euo pipefail
@@ -44,15 +45,26 @@ print(g["ui"], g["gl"], g["render"])
 PY
 }
 c0=$(cpu)
+finals() { grep -c ',final,' "$OUT/frames.csv" || true; }
 for i in $(seq "$N"); do
-  have=$(rows)
-  xdotool keydown r; sleep 0.05; xdotool keyup r
-  wait_rows $((have + 1))
+  have=$(finals)
+  xdotool keydown o; sleep 0.05; xdotool keyup o
+  for _ in $(seq 600); do [ "$(finals)" -gt "$have" ] && break; sleep 0.1; done
   sleep 0.3
 done
 c1=$(cpu)
 sleep 1
 import -window root "PNG24:$OUT/window.png"
+# A 2 s drag in the view (xdotool moves as fast as it can spawn, ~60-100 Hz), then release.
+drag_from=$(rows)
+xdotool mousemove 250 400 mousedown 1
+t_end=$(( $(date +%s%N) + 2000000000 ))
+x=250
+while [ "$(date +%s%N)" -lt "$t_end" ]; do x=$(( x >= 600 ? 250 : x + 4 )); xdotool mousemove $x 400; done
+xdotool mouseup 1
+# Until the refinement after the release is final (then the viewer is idle).
+for _ in $(seq 600); do [ "$(tail -n1 "$OUT/frames.csv" | cut -d, -f6)" = final ] && break; sleep 0.1; done
+sleep 1
 xdotool mousemove 1279 799
 sleep 1
 # Idle: CPU seconds of the viewer over 5 s with nothing happening.
@@ -60,7 +72,7 @@ ticks() { awk '{print $14 + $15}' "/proc/$viewer/stat"; }
 t0=$(ticks); sleep 5; t1=$(ticks)
 hz=$(getconf CLK_TCK)
 idle=$(python3 -c "print(f'{($t1 - $t0) / $hz / 5 * 100:.1f}')")
-python3 - "$OUT/frames.csv" "$idle" "$c0" "$c1" "$N" <<'PY'
+python3 - "$OUT/frames.csv" "$idle" "$c0" "$c1" "$N" "$drag_from" <<'PY'
 import csv, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 full = [float(r["render_ms"]) for r in rows[1:] if r["pass"] == "final"]
@@ -69,4 +81,20 @@ print(f"frames {len(rows)}; re-rendered full frames {len(full)}: render_ms media
 c0 = [float(x) for x in sys.argv[3].split()]; c1 = [float(x) for x in sys.argv[4].split()]; n = int(sys.argv[5])
 d = [1000 * (b - a) / n for a, b in zip(c0, c1)]
 print(f"CPU ms per re-rendered frame: UI thread {d[0]:.1f}, llvmpipe {d[1]:.1f}, render threads {d[2]:.1f}")
+drag = rows[int(sys.argv[6]):]
+inter = [r for r in drag if r["pass"] == "interactive"]
+if len(inter) >= 2:
+    t = [float(r["t_ms"]) for r in inter]
+    gaps = sorted(b - a for a, b in zip(t, t[1:]))
+    fps = (len(t) - 1) / (t[-1] - t[0]) * 1000
+    scales = sorted(float(r["scale"]) for r in inter)
+    print(f"drag: {len(inter)} interactive frames, {fps:.1f} fps displayed, frame interval p50 {statistics.median(gaps):.0f} ms "
+          f"p95 {gaps[int(0.95 * (len(gaps) - 1))]:.0f} ms, scale median {statistics.median(scales):.2f} min {scales[0]:.2f}")
+    last_input = max(float(r["input_t_ms"]) for r in inter)
+    fin = [r for r in drag if r["pass"] == "final"]
+    ref = [r for r in drag if r["pass"] == "refine" and float(r["t_ms"]) > t[-1]]
+    if ref: print(f"  first refined image {float(ref[0]['t_ms']) - t[-1]:.0f} ms after the last interactive frame")
+    if fin: print(f"  final image {float(fin[0]['t_ms']) - t[-1]:.0f} ms after the last interactive frame")
+else:
+    print(f"drag: {len(drag)} rows, passes {[r['pass'] for r in drag][:10]}")
 PY
