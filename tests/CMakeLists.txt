@@ -56,3 +56,6 @@ tauview_test(piece_test SOURCES piece_test.cpp LABELS render)
 tauview_test(cli_image_test SOURCES cli_image_test.cpp LABELS unit)
 target_compile_definitions(cli_image_test PRIVATE TAUVIEW_EXE="$<TARGET_FILE:tauview>")
 add_dependencies(cli_image_test tauview)
+
+# The ParaView plugin's tests (only with TAUVIEW_PARAVIEW=ON).
+include(${CMAKE_CURRENT_SOURCE_DIR}/paraview/paraview.cmake)
