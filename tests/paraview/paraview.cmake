@@ -26,7 +26,7 @@ add_test(NAME paraview_two_ranks
   COMMAND ${pv_dir}/mpi_test.sh 2 ${TAUVIEW_MPIRUN} ${TAUVIEW_PVBATCH} ${pv_dir}/pv_render.py ${pv_common}
           --out ${pv_out}/two --compare ${pv_out}/one)
 # Four ranks are not in the suite: on this 2-core VM, 4 oversubscribed pvbatch ranks on one Xvfb
-# usually report "remote rendering not available" and hang (docs/paraview.md).
+# sometimes report "remote rendering not available" and hang (docs/paraview.md).
 # The ParaView GUI under Xvfb loads the plugin and shows the representation (screenshot:
 # paraview_out/gui/gui.png).
 find_program(TAUVIEW_PARAVIEW_GUI paraview REQUIRED)
