@@ -2,6 +2,7 @@
 target_sources(tauview_cli PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/cmd_bench.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bench.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/bench_output.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bench_interactive.cpp
   ${CMAKE_CURRENT_LIST_DIR}/report/canvas.cpp
   ${CMAKE_CURRENT_LIST_DIR}/report/font5x7.cpp

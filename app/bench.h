@@ -167,4 +167,9 @@ std::string format_text(const BenchResult& r);
 // The table1.md report (Markdown).
 std::string format_markdown(const BenchResult& r);
 
+// Shared by bench.cpp and bench_output.cpp: printf-style formatting of one number; whether two
+// step sizes are the same d.
+std::string fmt(const char* f, double v);
+bool same_step(double a, double b);
+
 }  // namespace tauview::bench
