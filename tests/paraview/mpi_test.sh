@@ -20,5 +20,12 @@ echo "use_ordered_compositing=1 logged $ordered times"
 fail=0
 if [ "$rc" -ne 0 ]; then echo "mpi_test: pvbatch exited with $rc"; tail -20 "$log"; fail=1; fi
 if [ "$ordered" -eq 0 ]; then echo "mpi_test: ordered compositing was not on"; fail=1; fi
-if [ "$(echo "$extents" | grep -c extent)" -ne "$n" ]; then echo "mpi_test: expected $n different extents"; fail=1; fi
+# TAUVIEW_EXPECT_EXTENTS: how many different extents (default N); TAUVIEW_EXPECT_EMPTY=1: a rank
+# must report an empty piece (and the run must still pass).
+expect=${TAUVIEW_EXPECT_EXTENTS:-$n}
+if [ "$(echo "$extents" | grep -c extent)" -ne "$expect" ]; then echo "mpi_test: expected $expect different extents"; fail=1; fi
+if [ "${TAUVIEW_EXPECT_EMPTY:-0}" = "1" ]; then
+  if grep -q "tauview: empty piece" "$log"; then grep -m1 "tauview: empty piece" "$log"
+  else echo "mpi_test: no rank reported an empty piece"; fail=1; fi
+fi
 exit $fail

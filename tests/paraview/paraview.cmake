@@ -25,6 +25,15 @@ add_test(NAME paraview_one_rank
 add_test(NAME paraview_two_ranks
   COMMAND ${pv_dir}/mpi_test.sh 2 ${TAUVIEW_MPIRUN} ${TAUVIEW_PVBATCH} ${pv_dir}/pv_render.py ${pv_common}
           --out ${pv_out}/two --compare ${pv_out}/one)
+# Two ranks on a single cell (ParaView's Wavelet, float32, 2 x 2 x 2 points): one rank gets the
+# cell, the other an empty piece, which must draw nothing and not crash: one extent only in the
+# log (ParaView does not even call the mapper of an empty piece; when it does, the mapper logs
+# "tauview: empty piece"). The raw reader itself fails on an empty piece with an MPI error,
+# before any representation runs.
+add_test(NAME paraview_empty_piece
+  COMMAND ${pv_dir}/mpi_test.sh 2 ${TAUVIEW_MPIRUN} ${TAUVIEW_PVBATCH} ${pv_dir}/pv_render.py
+          --plugin ${pv_plugin} --wavelet 2,2,2 --tf ${pv_tf} --size 64 --min-pixels 1 --out ${pv_out}/cell)
+set_tests_properties(paraview_empty_piece PROPERTIES ENVIRONMENT "TAUVIEW_EXPECT_EXTENTS=1")
 # Four ranks are not in the suite: on this 2-core VM, 4 oversubscribed pvbatch ranks on one Xvfb
 # sometimes report "remote rendering not available" and hang (docs/paraview.md).
 # The ParaView GUI under Xvfb loads the plugin and shows the representation (screenshot:
@@ -32,7 +41,7 @@ add_test(NAME paraview_two_ranks
 find_program(TAUVIEW_PARAVIEW_GUI paraview REQUIRED)
 add_test(NAME paraview_gui COMMAND ${pv_dir}/gui_test.sh ${pv_plugin} ${pv_out}/gui ${pv_data})
 set_tests_properties(paraview_two_ranks PROPERTIES DEPENDS paraview_one_rank)
-set_tests_properties(paraview_one_rank paraview_two_ranks paraview_gui PROPERTIES LABELS "paraview" TIMEOUT 300
+set_tests_properties(paraview_one_rank paraview_two_ranks paraview_gui paraview_empty_piece PROPERTIES LABELS "paraview" TIMEOUT 300
   # Both start an Xvfb and ParaView's engines: on 2 cores they run one at a time.
   RUN_SERIAL TRUE)
 if(NOT EXISTS ${pv_data})

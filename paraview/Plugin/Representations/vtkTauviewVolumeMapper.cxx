@@ -241,6 +241,10 @@ void vtkTauviewVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // An empty or one-plane piece has no cell to sample: it draws nothing.
   if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
   {
+    if (LogEnabled())
+    {
+      std::fprintf(stderr, "tauview: empty piece (%d x %d x %d points), nothing drawn\n", dims[0], dims[1], dims[2]);
+    }
     return;
   }
   int cellFlag = 0;
