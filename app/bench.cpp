@@ -305,6 +305,7 @@ class Timer {
     o.isa = v.isa;
     o.layout = v.layout;
     o.reference_step = s_.info.reference_step;  // a `reference` row reproduces the cached ground truth
+    o.shading = c_.shading;
     return o;
   }
 
@@ -395,7 +396,7 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
     auto key = std::make_tuple(m, d, size);
     auto it = scenes.find(key);
     if (it == scenes.end())
-      it = scenes.emplace(key, make_scene(s.volume, s.tf, m, d, c.threshold, std::nullopt, size)).first;
+      it = scenes.emplace(key, make_scene(s.volume, s.tf, m, d, c.threshold, std::nullopt, size, c.shading.on)).first;
     return it->second;
   };
 
@@ -409,6 +410,7 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
     o.method = Method::reference;
     o.width = out.width, o.height = out.height;
     o.reference_step = out.reference_step;
+    o.shading = c.shading;
     o.threads = threads;
     Frame f;
     for (int k = 0; k < out.reference_views; ++k) {
@@ -582,6 +584,7 @@ BenchResult run_bench(const BenchConfig& c) {
   res.cpu = cpu_model();
   res.isa = resolve_isa(c.isa);
   res.load_before = load_average();
+  res.shading = c.shading;
   Renderer renderer(c.threads);
   res.threads = c.threads > 0 ? std::min(c.threads, renderer.max_threads()) : renderer.max_threads();
   std::vector<SceneSetup> setups;
@@ -591,6 +594,7 @@ BenchResult run_bench(const BenchConfig& c) {
     for (auto& n : s.info.notes) logf(c, n);
     SceneResult r;
     bench_scene(c, renderer, res.threads, res.isa, s, r);
+    if (c.shading.on) r.gradient_bytes = s.volume->shaded_bytes(), r.gradient_ms = s.volume->shaded_build_ms();
     res.scenes.push_back(std::move(r));
   }
   res.load_after = load_average();

@@ -49,6 +49,8 @@ struct BenchConfig {
   double large_reference_step = 1.0 / 8;   // large scene (its ground truth costs seconds per view)
   std::optional<std::string> shared_dir;  // tried before ../shared and the source tree's
   std::FILE* log = stderr;  // progress lines; nullptr = silent
+  // --shade and the lighting options: every row (and the reference) rendered lit.
+  Shading shading;
 };
 
 struct Row {
@@ -129,6 +131,9 @@ struct SceneResult {
   float ert = 0;
   int table_size = 256;
   size_t plain_bytes = 0, redundant_bytes = 0;
+  // Shaded runs: the shading layout's size and how long its precomputation took.
+  size_t gradient_bytes = 0;
+  double gradient_ms = 0;
   std::vector<Row> rows;
   std::vector<SweepPoint> sweep;
   std::vector<TableSizePoint> table_sizes;
@@ -145,6 +150,7 @@ struct BenchResult {
   int threads = 0;
   Isa isa = Isa::scalar;  // what `--isa` resolved to
   std::string load_before, load_after;  // /proc/loadavg: the machine's other load during the run
+  Shading shading;  // what every row used (shading.on: lit)
   std::vector<SceneResult> scenes;
 };
 

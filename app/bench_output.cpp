@@ -51,6 +51,13 @@ Json to_json(const BenchResult& r) {
       o.set("paper_fps", row.paper_fps > 0 ? Json::number(row.paper_fps) : Json());
       o.set("rmse", num_or_null(row.rmse));
       o.set("psnr", row.rmse ? num_or_null(psnr(*row.rmse)) : Json());
+      o.set("shade", Json::boolean(r.shading.on));
+      o.set("ambient", Json::number(r.shading.ambient));
+      o.set("diffuse", Json::number(r.shading.diffuse));
+      o.set("specular", Json::number(r.shading.specular));
+      o.set("specular_power", Json::number(r.shading.specular_power));
+      o.set("light", Json::string(light_name(r.shading)));
+      o.set("segment_lighting", Json::string(segment_lighting_name(r.shading.segments)));
       rows.push(std::move(o));
     }
     Json sj = Json::object();
@@ -58,6 +65,8 @@ Json to_json(const BenchResult& r) {
     sj.set("volume", Json::string(s.volume_desc));
     sj.set("tf", Json::string(s.tf_desc));
     sj.set("camera", Json::string(s.camera_desc));
+    sj.set("gradient_bytes", Json::number(double(s.gradient_bytes)));
+    sj.set("gradient_ms", Json::number(s.gradient_ms));
     sj.set("width", Json::number(s.width));
     sj.set("height", Json::number(s.height));
     sj.set("views", Json::number(s.views));

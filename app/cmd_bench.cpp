@@ -107,6 +107,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   p.flag("--quiet", "no progress lines on stderr", [&] { c.log = nullptr; });
   cli::add_volume_options(p, c.raw);
   cli::add_camera_options(p, cam);
+  cli::add_shading_options(p, c.shading);
   p.option("--threads", "N", "render threads (default: all cores)",
            [&](const std::string& v) { c.threads = cli::read_threads(v); });
   p.option("--isa", "ISA", "scalar | sse4 | avx2 | avx512 | auto (default auto = best available)",
