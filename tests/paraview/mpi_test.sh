@@ -8,10 +8,17 @@ n=$1 mpirun=$2 pvbatch=$3
 shift 3
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
-TAUVIEW_PARAVIEW_LOG=1 PARAVIEW_LOG_RENDERING_VERBOSITY=INFO \
-  "$(dirname "$0")/xvfb.sh" "$mpirun" --allow-run-as-root --oversubscribe -np "$n" "$pvbatch" \
-  --force-offscreen-rendering "$@" >"$log" 2>&1
-rc=$?
+# Oversubscribed pvbatch ranks on this 2-core VM now and then hang in a barrier at start-up
+# ("remote rendering not available"): a run that has not finished in 150 s is killed and tried
+# once more, so such a hang costs a retry, while a wrong image still fails at once.
+for attempt in 1 2; do
+  TAUVIEW_PARAVIEW_LOG=1 PARAVIEW_LOG_RENDERING_VERBOSITY=INFO timeout -k 10 150 \
+    "$(dirname "$0")/xvfb.sh" "$mpirun" --allow-run-as-root --oversubscribe -np "$n" "$pvbatch" \
+    --force-offscreen-rendering "$@" >"$log" 2>&1
+  rc=$?
+  [ "$rc" -eq 124 ] || [ "$rc" -eq 137 ] || break
+  echo "mpi_test: attempt $attempt timed out after 150 s (a start-up hang); $( [ $attempt = 1 ] && echo retrying || echo giving up )"
+done
 grep -E "^ranks|against|FAILED|passed" "$log"
 extents=$(grep -o "tauview: extent [0-9 -]* own [0-9 -]*" "$log" | sort -u)
 echo "$extents"

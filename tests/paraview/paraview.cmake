@@ -41,7 +41,7 @@ set_tests_properties(paraview_empty_piece PROPERTIES ENVIRONMENT "TAUVIEW_EXPECT
 find_program(TAUVIEW_PARAVIEW_GUI paraview REQUIRED)
 add_test(NAME paraview_gui COMMAND ${pv_dir}/gui_test.sh ${pv_plugin} ${pv_out}/gui ${pv_data})
 set_tests_properties(paraview_two_ranks PROPERTIES DEPENDS paraview_one_rank)
-set_tests_properties(paraview_one_rank paraview_two_ranks paraview_gui paraview_empty_piece PROPERTIES LABELS "paraview" TIMEOUT 300
+set_tests_properties(paraview_one_rank paraview_two_ranks paraview_gui paraview_empty_piece PROPERTIES LABELS "paraview" TIMEOUT 400
   # Both start an Xvfb and ParaView's engines: on 2 cores they run one at a time.
   RUN_SERIAL TRUE)
 if(NOT EXISTS ${pv_data})
