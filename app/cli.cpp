@@ -102,6 +102,51 @@ bool Parser::parse(const std::vector<std::string>& argv) {
   return true;
 }
 
+// [SECTION] X,Y,Z values (application policy: here, not in the renderer's io/)
+
+
+namespace {
+
+template <class T, class Parse>
+std::array<T, 3> parse3(const std::string& text, const std::string& what, Parse parse) {
+  std::array<T, 3> out{};
+  size_t pos = 0;
+  for (int i = 0; i < 3; ++i) {
+    size_t comma = text.find(',', pos);
+    std::string part = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    if (part.empty() || (i < 2 && comma == std::string::npos) || (i == 2 && comma != std::string::npos))
+      throw Error(what + ": expected three comma-separated values, got '" + text + "'");
+    if (!parse(part, out[size_t(i)])) throw Error(what + ": '" + part + "' is not a valid number");
+    pos = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::array<int64_t, 3> parse_dims(const std::string& text, const std::string& what) {
+  auto d = parse3<int64_t>(text, what, [](const std::string& s, int64_t& v) {
+    errno = 0;
+    char* end = nullptr;
+    long long x = std::strtoll(s.c_str(), &end, 10);
+    if (errno || *end || end == s.c_str()) return false;
+    v = x;
+    return true;
+  });
+  for (auto x : d)
+    if (x <= 0) throw Error(what + ": dimensions must be positive, got '" + text + "'");
+  return d;
+}
+
+Vec3 parse_vec3(const std::string& text, const std::string& what) {
+  auto a = parse3<double>(text, what, [](const std::string& s, double& v) {
+    char* end = nullptr;
+    v = std::strtod(s.c_str(), &end);
+    return *end == 0 && end != s.c_str() && std::isfinite(v);
+  });
+  return {a[0], a[1], a[2]};
+}
+
 double to_double(const std::string& text, const std::string& option) {
   char* end = nullptr;
   errno = 0;
@@ -245,6 +290,28 @@ void add_engine_options(Parser& p, RenderOptions& o) {
   p.option("--isa", "ISA", "scalar | sse4 | avx2 | avx512 | auto", [&o](const std::string& v) { o.isa = parse_isa(v); });
   p.option("--layout", "L", "voxel layout: plain | redundant",
            [&o](const std::string& v) { o.layout = parse_layout(v); });
+}
+
+void add_shading_options(Parser& p, Shading& s) {
+  p.flag("--shade", "gradient lighting (Blinn-Phong, two-sided; off by default)", [&s] { s.on = true; });
+  auto coeff = [&p](const char* name, const char* help, double& out) {
+    p.option(name, "K", help, [&out, name](const std::string& v) {
+      out = to_double(v, name + 2);
+      if (!(out >= 0 && out <= 10)) throw Error(std::string(name) + " must be between 0 and 10");
+    });
+  };
+  coeff("--ambient", "ambient coefficient (default 0.1)", s.ambient);
+  coeff("--diffuse", "diffuse coefficient (default 0.7)", s.diffuse);
+  coeff("--specular", "specular coefficient (default 0.2)", s.specular);
+  p.option("--specular-power", "P", "specular power (default 10)", [&s](const std::string& v) {
+    s.specular_power = to_double(v, "specular-power");
+    if (!(s.specular_power >= 1 && s.specular_power <= 128)) throw Error("--specular-power must be between 1 and 128");
+  });
+  p.option("--light", "head|fixed:AZ,EL", "light: a headlight (default) or fixed in the scene, from AZ,EL degrees",
+           [&s](const std::string& v) { parse_light(v, s); });
+  p.option("--segment-lighting", "MODE", "pre-integrated segments: interpolated (default) | constant",
+           [&s](const std::string& v) { s.segments = parse_segment_lighting(v); });
+  p.on_session([&s](const Session& ses) { s = ses.shading; });
 }
 
 TransferFunction load_tf_or_default(const std::optional<std::string>& path, const Volume& v) {

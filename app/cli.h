@@ -68,6 +68,10 @@ class Parser {
   std::vector<std::function<void(const Session&)>> session_hooks_;
 };
 
+// "X,Y,Z" positive integers / "a,b,c" finite numbers. Throw Error naming `what`.
+std::array<int64_t, 3> parse_dims(const std::string& text, const std::string& what);
+Vec3 parse_vec3(const std::string& text, const std::string& what);
+
 double to_double(const std::string& text, const std::string& option);
 int to_int(const std::string& text, const std::string& option);
 std::array<float, 3> to_rgb(const std::string& text, const std::string& option);
@@ -110,6 +114,10 @@ Camera read_camera(const CameraOptions& c, double radius);
 
 // --threads --isa --layout
 void add_engine_options(Parser& p, RenderOptions& o);
+
+// --shade --ambient --diffuse --specular --specular-power --light --segment-lighting (and the
+// session's lighting). Setting a coefficient or the light alone does not turn shading on.
+void add_shading_options(Parser& p, Shading& s);
 
 // Loads the TF from the path (our JSON or a ParaView preset, see paraview_tf.h), or the volume's
 // default TF.
