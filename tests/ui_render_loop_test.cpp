@@ -213,19 +213,21 @@ TEST(RenderLoop, InputCancelsRefinementAndGoesBackToGovernedFrames) {
   Recorder rec;
   RenderLoop loop([&] { rec.on_publish(); });
   rec.loop = &loop;
-  ViewState slow = view_of(b, 200, 160, 10, Method::reference);
-  slow.options.reference_step = 1.0 / 64;
+  // (A tile of it must stay short enough under TSan on a loaded machine: the cancel waits for
+  // the tiles in flight.)
+  ViewState slow = view_of(b, 120, 96, 10, Method::reference);
+  slow.options.reference_step = 1.0 / 16;
   slow.tag = 1;
   loop.set_view(slow);
   // Wait for the first refinement image, then move.
   for (int i = 0; i < 6000 && loop.latest().serial == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_GT(loop.latest().serial, 0u);
   ASSERT_NE(loop.latest().pass, Pass::final) << "the refinement finished before the input came";
-  ViewState moved = view_of(b, 200, 160, 40);  // preint: the governed frames are quick
+  ViewState moved = view_of(b, 120, 96, 40);  // preint: the governed frames are quick
   moved.scene = spheres_scene().scene;
   moved.tag = 2;
   loop.interact(InputPhase::start, moved);
-  for (int i = 0; i < 60000 && loop.latest().tag != 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (int i = 0; i < 120000 && loop.latest().tag != 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   EXPECT_EQ(loop.latest().tag, 2u);
   EXPECT_EQ(loop.latest().pass, Pass::interactive);
   EXPECT_GE(loop.cancelled_count(), 1u);
