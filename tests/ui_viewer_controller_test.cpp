@@ -103,7 +103,8 @@ TEST(ViewerController, ASettingChangeRebuildsTheScene) {
   ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
   EXPECT_EQ(c.built_params().table_size, 1024);
   EXPECT_EQ(c.scene().scene->tables->size, 1024);
-  c.scene_params().method = Method::preint_full;  // its 2D table needs 256 entries
+  c.scene_params().method = Method::preint_full;  // its 2D table takes 256 or 1024 entries
+  c.scene_params().table_size = 4096;
   c.update();
   EXPECT_FALSE(c.scene_error().empty());
 }
@@ -207,7 +208,7 @@ TEST(ViewerController, ScriptedScreenshotFailsOnABadScene) {
   ViewerConfig cfg = small_config();
   cfg.screenshot = temp_path("unused.png");
   cfg.scene.method = Method::preint_full;
-  cfg.scene.table_size = 1024;
+  cfg.scene.table_size = 4096;  // preint-full's 2D table takes 256 or 1024 entries
   ViewerController c(cfg);
   c.set_view_size(48, 40);
   c.start();
