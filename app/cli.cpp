@@ -180,7 +180,7 @@ void add_volume_options(Parser& p, RawOptions& raw) {
 void add_scene_options(Parser& p, SceneOptions& s) {
   p.option("--tf", "FILE", "transfer function JSON or ParaView preset (default: derived from the volume)",
            [&s](const std::string& v) { s.tf_path = v; });
-  p.option("--method", "M", "standard | preint | preint-simple | preint-exact | preint-full | reference",
+  p.option("--method", "M", "preint-full (default) | standard | preint (= paper) | preint-simple | preint-exact | reference",
            [&s](const std::string& v) { s.method = parse_method(v); });
   p.option("--step", "D", "sample distance d in world units (default 0.5)", [&s](const std::string& v) {
     s.step = to_double(v, "step");

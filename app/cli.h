@@ -87,7 +87,8 @@ void add_volume_options(Parser& p, RawOptions& raw);
 struct SceneOptions {
   std::optional<std::string> tf_path;
   std::optional<TransferFunction> tf;  // from --session (--tf wins, see load_tf_or_default)
-  Method method = Method::preint;
+  // The best quality per millisecond the bench measured (README, "Classification methods").
+  Method method = Method::preint_full;
   double step = 0.5;
   std::optional<double> threshold;
   float ert = 0.004f;

@@ -23,8 +23,9 @@ const char* method_name(Method m) {
 Method parse_method(const std::string& name) {
   for (Method m : kAllMethods)
     if (name == method_name(m)) return m;
+  if (name == "paper") return Method::preint;  // Knittel's method, by the name the docs give it
   throw Error("unknown method '" + name +
-              "' (expected standard, preint, preint-simple, preint-exact, preint-full or reference)");
+              "' (expected standard, preint or paper, preint-simple, preint-exact, preint-full or reference)");
 }
 
 DataWindow default_window(const Volume& v) {

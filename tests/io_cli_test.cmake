@@ -74,7 +74,7 @@ if(HAVE_ITK)
   expect_ok(info_mha info ${OUT}/ct.mha)
   expect_output(info_mha "range +1000 .. 3603")
   # 16-bit data through a window and the large tables, end to end.
-  expect_ok(render_window render ${OUT}/ct.nrrd --tf ${OUT}/tf16.json --range 1000,3600 --table-size 4096 --size 32
+  expect_ok(render_window render ${OUT}/ct.nrrd --tf ${OUT}/tf16.json --range 1000,3600 --table-size 4096 --method preint --size 32
             -o ${OUT}/ct_window.png)
   expect_ok(render_window1024 render ${OUT}/ct.nrrd --tf ${OUT}/tf16.json --table-size 1024 --size 32 -o ${OUT}/ct_1024.png)
   foreach(f ct_window ct_1024)

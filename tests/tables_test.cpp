@@ -108,6 +108,12 @@ TEST(Tables, RejectBadParameters) {
   EXPECT_THROW(bake(spike_tf(), p), Error);
 }
 
+TEST(Tables, MethodNamesParseAndPaperIsPreint) {
+  for (Method m : kAllMethods) EXPECT_EQ(parse_method(method_name(m)), m);
+  EXPECT_EQ(parse_method("paper"), Method::preint);
+  EXPECT_THROW(parse_method("best"), Error);
+}
+
 TEST(Tables, LargerTablesCoverTheSameWindow) {
   BakeParams p;
   p.step = 1;

@@ -151,7 +151,11 @@ TEST(RenderSettings, EverySettingReachesTheSceneAndTheRequest) {
 
 TEST(RenderSettings, TheRenderThreadRendersWhatThePanelSet) {
   const TfEditorModel tf = editor(default_tf(spheres()->volume()));
-  const SceneParams panel;
+  const SceneParams panel = [] {
+    SceneParams p;
+    p.method = Method::preint;  // the 1D method: it differs from standard on the sharp shells
+    return p;
+  }();
   const RenderOptions base = fast_options();
 
   // Size: the resolution slider at 50% of a 120 x 80 view.

@@ -120,7 +120,9 @@ TEST(RenderThread, CancelsTheFrameInFlight) {
 
 TEST(RenderThread, ErrorsAreReportedAndTheLastFrameKept) {
   RenderThread rt;
-  BuiltScene b = build_scene(spheres(), default_tf(spheres()->volume()), {});
+  SceneParams one_d;
+  one_d.method = Method::preint;  // baked without the 2D table
+  BuiltScene b = build_scene(spheres(), default_tf(spheres()->volume()), one_d);
   rt.submit(request(b, 1));
   ASSERT_TRUE(rt.wait_idle(60));
   // preint-full needs the 2D table, which this scene was not baked with: the renderer throws.

@@ -10,7 +10,7 @@
 namespace tauview::ui {
 
 struct SceneParams {
-  Method method = Method::preint;
+  Method method = Method::preint_full;  // as `render` (app/cli.h)
   double step = 0.5;
   std::optional<double> threshold;
   std::optional<DataWindow> window;

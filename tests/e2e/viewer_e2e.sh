@@ -84,7 +84,7 @@ expect_line() {  # expect_line LOG PATTERN...
   for p in "$@"; do grep -q -- "$p" "$log" || fail "'$p' not in: $(cat "$log")"; done
 }
 step "--table-size, --range and --session reach the rendered scene"
-timeout 120 "$TAUVIEW" builtin:marschner-lobb "${common[@]}" --step 1 --table-size 4096 --range 40,200 \
+timeout 120 "$TAUVIEW" builtin:marschner-lobb "${common[@]}" --step 1 --method preint --table-size 4096 --range 40,200 \
   --screenshot c.png > c.log || fail "--table-size run failed: $(cat c.log)"
 expect_line c.log "table 4096" "window 40\.\.200" "method preint"
 check differ a.png c.png $VIEW 0.3 || fail "--range 40,200 did not change the image"
