@@ -162,30 +162,79 @@ void save_tf(const TransferFunction& tf, const std::string& path) {
 
 // [SECTION] Default transfer function
 
-TransferFunction default_tf(const Volume& v) {
+int otsu_split(const std::vector<uint64_t>& h) {
+  const int n = int(h.size());
+  double total = 0, sum = 0;
+  for (int i = 0; i < n; ++i) total += double(h[size_t(i)]), sum += double(i) * double(h[size_t(i)]);
+  int best = n > 1 ? 1 : 0;
+  double best_var = -1, w0 = 0, s0 = 0;
+  for (int t = 1; t < n; ++t) {
+    w0 += double(h[size_t(t - 1)]), s0 += double(t - 1) * double(h[size_t(t - 1)]);
+    double w1 = total - w0;
+    if (w0 <= 0 || w1 <= 0) continue;
+    double m0 = s0 / w0, m1 = (sum - s0) / w1;
+    double var = w0 * w1 * (m0 - m1) * (m0 - m1);  // between-class variance (times total^2)
+    if (var > best_var) best_var = var, best = t;
+  }
+  return best;
+}
+
+DefaultTfSplit default_tf_split(const Volume& v) {
+  DefaultTfSplit d;
   ValueRange r = value_range(v);
   if (!(r.max > r.min)) r.max = r.min + 1;
-  constexpr int kBins = 256;
-  auto h = histogram(v, r, kBins);
-  // The dominant bin is usually background (air, vacuum, zero padding): keep it transparent and
-  // start the opacity ramp where the histogram has fallen well below that peak.
-  size_t mode = size_t(std::max_element(h.begin(), h.end()) - h.begin());
-  size_t start = mode;
-  while (start + 1 < h.size() && h[start] > h[mode] / 8) ++start;
-  if (start > kBins * 3 / 4) start = mode + 1 < kBins ? mode + 1 : mode;  // little above the peak
-  double w = (r.max - r.min) / kBins;
-  double s0 = r.min + (start + 1) * w;
-  if (mode > kBins / 2) s0 = r.min + w;  // bright background: fall back to a plain ramp
-  double s1 = r.max;
-  if (!(s1 > s0)) s0 = r.min, s1 = r.max;
-  double span = s1 - s0;
+  d.lo = r.min, d.hi = r.max;
+  auto h = histogram(v, r, kDefaultTfBins);
+  const double w = (r.max - r.min) / kDefaultTfBins;
+  const int t = otsu_split(h);
+  d.threshold = r.min + t * w;
+  uint64_t below = 0, total = 0;
+  for (int i = 0; i < kDefaultTfBins; ++i) (i < t ? below : total) += h[size_t(i)];
+  total += below;
+  // The background is the larger class: usually the dark one (air, vacuum, padding), which
+  // wins ties.
+  d.bright_background = below * 5 < total * 2;  // (below 40%: a uniform histogram stays dark)
+  // The far end of the structure's ramp: the 99.9th percentile of the structure's voxels, so
+  // that a few outliers (metal in CT) do not stretch the ramp over empty values.
+  uint64_t structure = d.bright_background ? below : total - below, acc = 0;
+  d.far = d.bright_background ? r.min : r.max;
+  if (!d.bright_background) {
+    for (int i = kDefaultTfBins - 1; i >= t; --i)
+      if ((acc += h[size_t(i)]) * 1000 > structure) {
+        d.far = r.min + (i + 1) * w;
+        break;
+      }
+  } else {
+    for (int i = 0; i < t; ++i)
+      if ((acc += h[size_t(i)]) * 1000 > structure) {
+        d.far = r.min + i * w;
+        break;
+      }
+  }
+  return d;
+}
+
+TransferFunction default_tf(const Volume& v) {
+  // Transparent on the background class of Otsu's split (its noise included, so that empty-
+  // space skipping removes it from the first view), an opacity ramp over the structure's values:
+  // faint at the class boundary (skin, soft tissue, thin branches), opaque at its far end (bone).
+  const DefaultTfSplit d = default_tf_split(v);
+  const ValueRange r{d.lo, d.hi};
+  double s0 = d.threshold, s1 = d.far;
+  if (!(std::abs(s1 - s0) > 0)) s1 = d.bright_background ? r.min : r.max;
+  if (!(std::abs(s1 - s0) > 0)) s0 = r.min, s1 = r.max;
+  const double span = s1 - s0;  // negative for a bright background: the ramp runs downwards
+  auto at = [&](double f) { return s0 + f * span; };
   TransferFunction tf;
-  tf.opacity = {{s0, 0.0}, {s0 + 0.15 * span, 0.04}, {s0 + 0.5 * span, 0.15}, {s1, 0.5}};
-  if (s0 > r.min) tf.opacity.insert(tf.opacity.begin(), {r.min, 0.0});
-  tf.color = {{s0, 0.23, 0.30, 0.75},
-              {s0 + 0.3 * span, 0.55, 0.75, 0.95},
-              {s0 + 0.6 * span, 0.96, 0.80, 0.45},
-              {s1, 0.85, 0.20, 0.15}};
+  tf.opacity = {{s0, 0.0}, {at(0.15), 0.04}, {at(0.5), 0.15}, {s1, 0.5}};
+  tf.color = {{s0, 0.23, 0.30, 0.75}, {at(0.25), 0.55, 0.75, 0.95}, {at(0.55), 0.96, 0.80, 0.45}, {s1, 0.95, 0.93, 0.88}};
+  if (span < 0) {
+    std::reverse(tf.opacity.begin(), tf.opacity.end());
+    std::reverse(tf.color.begin(), tf.color.end());
+  }
+  // Exactly zero over the background class.
+  if (span > 0 && s0 > r.min) tf.opacity.insert(tf.opacity.begin(), {r.min, 0.0});
+  if (span < 0 && s0 < r.max) tf.opacity.push_back({r.max, 0.0});
   return tf;
 }
 

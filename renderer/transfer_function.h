@@ -54,9 +54,24 @@ TransferFunction load_tf(const std::string& path);
 Json tf_to_json(const TransferFunction& tf);
 void save_tf(const TransferFunction& tf, const std::string& path);
 
-// A transfer function that shows any volume recognisably: transparent at the dominant
-// (background) value, a ramp of opacity above it, a cool-to-warm colour map over the range.
+// A transfer function that shows any volume recognisably: zero over the histogram's background
+// class (Otsu's split, noise included), a ramp of opacity and a cool-to-warm colour map over the
+// structure's values (docs/viewer.md, "The default transfer function").
 TransferFunction default_tf(const Volume& v);
+
+// How default_tf() reads the histogram (kDefaultTfBins bins over the value range): Otsu's split
+// into background and structure, the background being the larger class.
+inline constexpr int kDefaultTfBins = 256;
+struct DefaultTfSplit {
+  double lo = 0, hi = 1;           // the value range the histogram spans
+  double threshold = 0;            // data value at Otsu's split: background below (or above)
+  bool bright_background = false;  // the larger class lies above the split
+  double far = 0;                  // the structure's 99.9th percentile from the split
+};
+DefaultTfSplit default_tf_split(const Volume& v);
+// Otsu's threshold of a histogram: the bin t that maximises the between-class variance of
+// bins [0, t) and [t, n).
+int otsu_split(const std::vector<uint64_t>& h);
 
 // Reads a whole file; throws Error("<path>: cannot open ...") when it cannot, and Error when the
 // path is not a regular file (a device or FIFO would never end) or holds more than

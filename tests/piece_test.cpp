@@ -83,6 +83,16 @@ Camera oblique(double radius, bool ortho) {
 // voxel coordinates offset by the piece's shift): positions differ by ~1e-5 voxel, pixels by
 // ~1e-5. A sample within that distance of the cut plane may be owned by both pieces or neither
 // (one segment counted twice or dropped in a rare pixel): hence the max.
+// The spheres' default TF until 2026-12-18 (before the default took Otsu's split), which these
+// tolerances were measured with: a ramp from just above 0 to the maximum, 252.
+TransferFunction spheres_tf() {
+  const double s0 = 1.96875, s1 = 252, span = s1 - s0;
+  TransferFunction tf;
+  tf.opacity = {{0, 0.0}, {s0, 0.0}, {s0 + 0.15 * span, 0.04}, {s0 + 0.5 * span, 0.15}, {s1, 0.5}};
+  tf.color = {{s0, 0.23, 0.30, 0.75}, {s0 + 0.3 * span, 0.55, 0.75, 0.95}, {s0 + 0.6 * span, 0.96, 0.80, 0.45},
+              {s1, 0.85, 0.20, 0.15}};
+  return tf;
+}
 constexpr double kRmse = 2e-4, kMax = 0.03;
 // `reference` is no sampling of fixed positions: its midpoint sub-steps (1/8 voxel here) restart
 // at the cut, an O(h^2) change of its quadrature.
@@ -90,7 +100,7 @@ constexpr double kReferenceRmse = 1e-3;
 
 TEST(Pieces, TwoHalvesCompositedEqualTheWholeVolumeForEveryMethod) {
   const Volume& v = test::spheres()->volume();
-  const TransferFunction tf = default_tf(v);
+  const TransferFunction tf = spheres_tf();
   const double radius = v.bounding_radius();
   for (bool ortho : {false, true})
     for (Method m : kAllMethods) {
@@ -121,7 +131,7 @@ TEST(Pieces, TwoHalvesCompositedEqualTheWholeVolumeForEveryMethod) {
 
 TEST(Pieces, EveryKernelPathAndEssSetting) {
   const Volume& v = test::spheres()->volume();
-  const TransferFunction tf = default_tf(v);
+  const TransferFunction tf = spheres_tf();
   const Camera cam = oblique(v.bounding_radius(), false);
   Scene whole = make_scene(test::spheres(), tf, Method::preint, 0.5, 32.0, default_window(v));
   for (Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512})
@@ -141,7 +151,7 @@ TEST(Pieces, WithoutGhostPlanesTheEnteringSegmentReadsClampedSamples) {
   // The documented limit: without data one step beyond the own box, the segment that enters
   // a piece starts from a sample clamped to the piece's edge. Still close, but not equal.
   const Volume& v = test::spheres()->volume();
-  const TransferFunction tf = default_tf(v);
+  const TransferFunction tf = spheres_tf();
   const Camera cam = oblique(v.bounding_radius(), false);
   RenderOptions o;
   o.method = Method::preint, o.width = 64, o.height = 64;
@@ -164,7 +174,7 @@ TEST(Pieces, APieceTheRaysMissRendersNothing) {
   pc.whole_lo = -h, pc.whole_hi = h;
   pc.own_lo = Vec3{1e6, -kInf, -kInf}, pc.own_hi = Vec3{kInf, kInf, kInf};  // outside the whole box
   o.piece = pc;
-  Scene s = make_scene(test::spheres(), default_tf(v), Method::preint, 0.5, std::nullopt);
+  Scene s = make_scene(test::spheres(), spheres_tf(), Method::preint, 0.5, std::nullopt);
   for (Isa isa : {Isa::scalar, Isa::automatic}) {
     o.isa = isa;
     Frame f = test::render(s, oblique(v.bounding_radius(), false), o);
