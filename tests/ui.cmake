@@ -11,7 +11,7 @@ tauview_test(ui_tf_presets_test SOURCES ui_tf_presets_test.cpp LABELS unit rende
 tauview_test(ui_tf_file_test SOURCES ui_tf_file_test.cpp LABELS unit LIBS tauview_viewer_model)
 tauview_test(ui_render_settings_test SOURCES ui_render_settings_test.cpp LABELS unit render LIBS tauview_viewer_model)
 tauview_test(ui_render_thread_test SOURCES ui_render_thread_test.cpp LABELS threads LIBS tauview_viewer_model)
-tauview_test(ui_viewer_controller_test SOURCES ui_viewer_controller_test.cpp LABELS unit render LIBS tauview_viewer_model)
+tauview_test(ui_viewer_controller_test SOURCES ui_viewer_controller_test.cpp LABELS unit render threads LIBS tauview_viewer_model)
 
 if(TAUVIEW_BUILD_UI)
   find_package(PkgConfig REQUIRED)
