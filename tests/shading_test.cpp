@@ -272,7 +272,7 @@ TEST(ShadingShell, InterpolatedAtLeastAsGoodAsConstant) {
   ro.shading = sh;
   ro.threads = 0;
   const Frame ref = test::render(rs, cam, ro);
-  for (Method m : {Method::preint_exact, Method::preint}) {
+  for (Method m : {Method::preint_exact, Method::preint, Method::preint_full}) {
     std::printf("%-13s %5s %12s %12s\n", method_name(m), "d", "interpolated", "constant");
     for (double d : {0.25, 0.5, 1.0, 1.5, 2.0}) {
       Scene s = make_scene(pv, tf, m, d, std::nullopt, std::nullopt, 256, true);
