@@ -37,6 +37,7 @@ int cmd_view(const std::vector<std::string>& argv) {
   cli::add_scene_options(p, so);
   cli::add_camera_options(p, cam);
   cli::add_engine_options(p, cfg.options);
+  cli::add_shading_options(p, cfg.options.shading);
   if (!p.parse(argv)) return 0;
   // Without --layout the viewer picks the layout by memory (ui/render_settings.h).
   for (const std::string& a : argv)
@@ -54,6 +55,7 @@ int cmd_view(const std::vector<std::string>& argv) {
   cfg.scene.threshold = so.threshold;
   cfg.scene.window = so.range;
   cfg.scene.table_size = so.table_size;
+  cfg.scene.shade = cfg.options.shading.on;
   // As `render` would say; in the window the same scene would only show an error.
   if (so.method == Method::preint_full && so.table_size > 1024)
     throw Error("preint-full needs a table size of 256 or 1024 (--table-size " + std::to_string(so.table_size) + ")");

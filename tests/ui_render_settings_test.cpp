@@ -223,3 +223,43 @@ TEST(RenderSettings, AutomaticLayoutIsRedundantUnderAQuarterOfRam) {
   EXPECT_EQ(choose_layout(LayoutMode::redundant, gib, 8 * gib, gib), Layout::redundant);
   EXPECT_GT(physical_memory_bytes(), uint64_t(0));
 }
+
+// The Lighting section: Shade puts lighting in the request and the moment table (and, for
+// preint-full, the back-weighted 2D table) in the scene; the lit frame differs from the unlit one.
+TEST(RenderSettings, ShadingReachesTheSceneTheRequestAndTheImage) {
+  const TfEditorModel tf = editor(default_tf(spheres()->volume()));
+  SceneParams panel;
+  RenderOptions o = fast_options();
+  const BuiltScene unlit_scene = build_scene(spheres(), tf.to_tf(), scene_params_for(panel, tf));
+  EXPECT_TRUE(unlit_scene.scene->tables->moment.empty());
+
+  set_shading_enabled(panel, o, true);
+  EXPECT_TRUE(panel.shade);
+  EXPECT_TRUE(o.shading.on);
+  o.shading.specular = 0.6;
+  const SceneParams p = scene_params_for(panel, tf);
+  EXPECT_TRUE(p.shade);
+  const BuiltScene lit_scene = build_scene(spheres(), tf.to_tf(), p);
+  EXPECT_FALSE(lit_scene.scene->tables->moment.empty());
+  EXPECT_TRUE(lit_scene.scene->tables->full_back.empty());  // only preint-full needs it
+  const RenderRequest r = make_render_request(lit_scene.scene, p.method, o, {40, 40}, camera(), 7);
+  EXPECT_TRUE(r.options.shading.on);
+  EXPECT_EQ(r.options.shading.specular, 0.6);
+
+  // Rendered: lighting changes the image (metric: max per-channel absolute difference of
+  // premultiplied RGBA; the spheres' shells are lit from the camera, so well above 0.01).
+  RenderOptions unlit = o;
+  SceneParams unlit_panel = panel;
+  set_shading_enabled(unlit_panel, unlit, false);
+  EXPECT_GT(test::compare(*render(panel, o, tf).frame, *render(unlit_panel, unlit, tf).frame).max, 0.01f);
+
+  // preint-full: the scene carries both tables, and a shaded frame renders without error.
+  SceneParams full = panel;
+  full.method = Method::preint_full;
+  const BuiltScene full_scene = build_scene(spheres(), tf.to_tf(), scene_params_for(full, tf));
+  EXPECT_FALSE(full_scene.scene->tables->moment.empty());
+  EXPECT_FALSE(full_scene.scene->tables->full_back.empty());
+  SceneParams full_unlit = full;
+  full_unlit.shade = false;
+  EXPECT_GT(test::compare(*render(full, o, tf).frame, *render(full_unlit, unlit, tf).frame).max, 0.01f);
+}

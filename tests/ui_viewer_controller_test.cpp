@@ -109,6 +109,27 @@ TEST(ViewerController, ASettingChangeRebuildsTheScene) {
   EXPECT_FALSE(c.scene_error().empty());
 }
 
+TEST(ViewerController, ShadeRebuildsTheSceneAndTheCoefficientsChangeTheImageLive) {
+  ViewerController c(small_config("builtin:nested-spheres"));
+  open(c);
+  EXPECT_TRUE(c.scene().scene->tables->moment.empty());
+  const std::vector<float> unlit = pixels(c);
+  set_shading_enabled(c.scene_params(), c.options(), true);
+  c.camera_changed();
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete() && c.built_params().shade; })) << c.scene_error();
+  EXPECT_TRUE(c.scene_error().empty()) << c.scene_error();
+  EXPECT_FALSE(c.scene().scene->tables->moment.empty());
+  const std::vector<float> lit = pixels(c);
+  EXPECT_NE(lit, unlit);
+  // A coefficient is a render option: a new frame from the same scene.
+  const auto scene = c.scene().scene;
+  c.options().shading.ambient = 1.0;
+  c.camera_changed();
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete() && pixels(c) != lit; }));
+  EXPECT_EQ(c.scene().scene, scene);
+  EXPECT_TRUE(c.current_session().shading.on);
+}
+
 TEST(ViewerController, AFailedLoadKeepsThePreviousVolume) {
   ViewerController c(small_config());
   open(c);

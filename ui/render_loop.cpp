@@ -196,6 +196,9 @@ struct RenderLoop::Worker {
     p.threshold = s->threshold;
     p.window = s->tables->window;
     p.full_table = !s->tables->full.empty();
+    // A shaded scene's coarse copy is shaded too: render() needs the same tables.
+    p.moments = !s->tables->moment.empty();
+    p.full_back_table = !s->tables->full_back.empty();
     auto c = std::make_shared<Scene>(*s);
     c->tables = std::make_shared<BakedTables>(bake_for(s->tf, p, s->volume->volume()));
     coarse_source = s, coarse = std::move(c), coarse_factor = factor;

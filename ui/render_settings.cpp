@@ -48,6 +48,8 @@ void set_threshold_enabled(TfEditorModel& m, bool on) {
   m.set_threshold(on ? std::optional<double>(w.lo + 0.1 * (w.hi - w.lo)) : std::nullopt);
 }
 
+void set_shading_enabled(SceneParams& p, RenderOptions& o, bool on) { p.shade = o.shading.on = on; }
+
 SceneParams scene_params_for(SceneParams panel, const TfEditorModel& tf) {
   panel.threshold = tf.threshold();
   panel.window = tf.window();

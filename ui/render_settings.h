@@ -44,6 +44,10 @@ Layout choose_layout(LayoutMode mode, uint64_t plain_bytes, uint64_t redundant_b
 // The machine's physical memory (0 when unknown: then automatic takes plain).
 uint64_t physical_memory_bytes();
 
+// The Shade checkbox: lighting is a render option, but the scene's tables depend on it too
+// (SceneParams::shade), so both change together and the scene is rebuilt.
+void set_shading_enabled(SceneParams& p, RenderOptions& o, bool on);
+
 // The parameters of the next scene snapshot: the panel's, with the editor's threshold and window.
 SceneParams scene_params_for(SceneParams panel, const TfEditorModel& tf);
 

@@ -13,6 +13,8 @@ BuiltScene build_scene(std::shared_ptr<const PreparedVolume> volume, const Trans
   bp.threshold = p.threshold;
   bp.window = p.window ? *p.window : default_window(volume->volume());
   bp.full_table = p.method == Method::preint_full;
+  bp.moments = p.shade;
+  bp.full_back_table = p.shade && p.method == Method::preint_full;
   auto t0 = clock::now();
   auto tables = std::make_shared<BakedTables>(bake_for(tf, bp, volume->volume()));
   auto t1 = clock::now();

@@ -15,6 +15,9 @@ struct SceneParams {
   std::optional<double> threshold;
   std::optional<DataWindow> window;
   int table_size = 256;
+  // Gradient lighting (RenderOptions::shading.on): the tables then carry the moment table and,
+  // for preint-full, the back-weighted 2D table, which shaded pre-integrated frames need.
+  bool shade = false;
 };
 
 struct BuiltScene {

@@ -192,10 +192,12 @@ void ViewerController::end_drag() { dragging_view_ = false; }
 void ViewerController::rebuild_scene() {
   if (!volume_) return;
   scene_params_ = scene_params_for(scene_params_, tf_);
+  scene_params_.shade = options_.shading.on;  // the tables follow the Shade checkbox
   const bool params_changed = scene_params_.method != scene_built_params_.method ||
                               scene_params_.step != scene_built_params_.step ||
                               scene_params_.threshold != scene_built_params_.threshold ||
-                              scene_params_.table_size != scene_built_params_.table_size;
+                              scene_params_.table_size != scene_built_params_.table_size ||
+                              scene_params_.shade != scene_built_params_.shade;
   if (!scene_dirty_ && !params_changed && scene_tf_revision_ == tf_.revision()) return;
   if (!scene_dirty_) note_input();  // an edit (a new volume is not one)
   try {
@@ -322,6 +324,7 @@ void ViewerController::apply_session(const Session& s) {
   scene_params_.table_size = s.table_size;
   options_.ert = s.ert;
   options_.ess = s.ess;
+  options_.shading = s.shading;
   OrbitParams framing;
   framing.zoom = s.view.zoom, framing.fov_deg = s.view.fov_deg, framing.ortho = s.view.ortho;
   framing.pan_x = s.view.pan_x, framing.pan_y = s.view.pan_y;
@@ -358,6 +361,7 @@ Session ViewerController::current_session() const {
   s.threshold = tf_.threshold();
   s.ert = options_.ert;
   s.ess = options_.ess;
+  s.shading = options_.shading;
   DataWindow dw = tf_.window();
   if (dw.lo != volume_->window.lo || dw.hi != volume_->window.hi) s.window = dw;
   s.table_size = scene_params_.table_size;

@@ -121,6 +121,35 @@ void draw_tf_section(ViewerController& c, PanelState& p) {
   ImGui::TextDisabled("tables %.0f us, ESS %.0f us", c.scene().bake_us, c.scene().ess_us);
 }
 
+// Gradient lighting (renderer/lighting.h). The coefficients and the light only change the
+// render options (live); the Shade checkbox also rebuilds the scene, whose tables depend on it.
+void draw_lighting(ViewerController& c) {
+  ImGui::Separator();
+  ImGui::TextUnformatted("Lighting");
+  Shading& sh = c.options().shading;
+  bool on = sh.on;
+  if (ImGui::Checkbox("Shade", &on)) set_shading_enabled(c.scene_params(), c.options(), on), c.camera_changed();
+  ImGui::BeginDisabled(!sh.on);
+  const auto slider = [&c](const char* label, double& v, float lo, float hi, ImGuiSliderFlags flags) {
+    float f = float(v);
+    if (ImGui::SliderFloat(label, &f, lo, hi, "%.2f", flags | ImGuiSliderFlags_AlwaysClamp)) v = f, c.camera_changed();
+  };
+  slider("Ambient", sh.ambient, 0, 2, 0);
+  slider("Diffuse", sh.diffuse, 0, 2, 0);
+  slider("Specular", sh.specular, 0, 2, 0);
+  slider("Specular power", sh.specular_power, 1, 128, ImGuiSliderFlags_Logarithmic);
+  int light = sh.headlight ? 0 : 1;
+  bool light_changed = ImGui::RadioButton("Headlight", &light, 0);
+  ImGui::SameLine();
+  light_changed |= ImGui::RadioButton("Fixed light", &light, 1);
+  if (light_changed) sh.headlight = light == 0, c.camera_changed();
+  ImGui::BeginDisabled(sh.headlight);
+  slider("Light azimuth", sh.light_azimuth, -180, 180, 0);
+  slider("Light elevation", sh.light_elevation, -90, 90, 0);
+  ImGui::EndDisabled();
+  ImGui::EndDisabled();
+}
+
 void draw_render_section(ViewerController& c) {
   if (!ImGui::CollapsingHeader("Rendering", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushItemWidth(-ImGui::GetFontSize() * 8.5f);
@@ -175,6 +204,7 @@ void draw_render_section(ViewerController& c) {
   if (ImGui::SliderInt("Resolution", &pct, 25, 100, "%d%%"))
     c.resolution() = resolution_from_percent(pct), c.camera_changed();
   if (ImGui::ColorEdit3("Background", c.background().data(), ImGuiColorEditFlags_NoInputs)) c.background_changed();
+  draw_lighting(c);
   ImGui::PopItemWidth();
 }
 
