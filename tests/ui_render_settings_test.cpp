@@ -233,6 +233,7 @@ TEST(RenderSettings, AutomaticLayoutIsRedundantUnderAQuarterOfRam) {
 TEST(RenderSettings, ShadingReachesTheSceneTheRequestAndTheImage) {
   const TfEditorModel tf = editor(default_tf(spheres()->volume()));
   SceneParams panel;
+  panel.method = Method::preint;  // the 1D method first: the moment table alone
   RenderOptions o = fast_options();
   const BuiltScene unlit_scene = build_scene(spheres(), tf.to_tf(), scene_params_for(panel, tf));
   EXPECT_TRUE(unlit_scene.scene->tables->moment.empty());
