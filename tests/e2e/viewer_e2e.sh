@@ -220,7 +220,9 @@ xdotool mousemove 1200 780  # off the window
 VIEW="10 40 580 680"
 settle after_resize.png
 check lit after_resize.png 610 40 990 660 100 0.02 || fail "side panel did not follow the window"
-check lit after_resize.png 420 60 580 660 40 0.05 || fail "the view did not grow into the new space"
+# The new space: right of where the old view ended (x 385). Checked as a band the whole new
+# height, since the volume's place in it moves with the method and the default TF.
+check lit after_resize.png 386 40 580 680 40 0.05 || fail "the view did not grow into the new space"
 PANEL="610 40 990 660"
 
 # Keys held across frames (ImGui 1.86 samples key state once per frame).
