@@ -17,7 +17,9 @@ if [ "${TAUVIEW_SANITIZE:-0}" = "1" ]; then
   start=$(date +%s)
   cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTAUVIEW_SANITIZER=address -DTAUVIEW_WERROR=ON
   cmake --build build/asan -j"$jobs"
-  ctest --test-dir build/asan --output-on-failure -j"$jobs" -LE slow
+  # The window e2e (label e2e, minutes under ASan) runs in the Release pass only: the viewer's
+  # GL-free controller and model tests cover its code under ASan within CI's time.
+  ctest --test-dir build/asan --output-on-failure -j"$jobs" -LE 'slow|e2e'
   cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTAUVIEW_SANITIZER=thread -DTAUVIEW_BUILD_UI=OFF
   cmake --build build/tsan -j"$jobs"
   ctest --test-dir build/tsan --output-on-failure -j"$jobs" -L threads
