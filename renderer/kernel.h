@@ -86,6 +86,20 @@ struct KernelContext {
   int lat_s = 1, lat_x = 0, lat_y = 0;
 };
 
+// The ESS screen coverage of a frame (kernel.h, ess_coverage_plan() and _part()): ranges holds
+// `parts` copies (one per part, the kernels take their union) of {t_min, t_max} per block of
+// kCoverageBlock^2 pixels, row-major, bw x bh blocks; cell and gx, gy, gz, empty are the
+// macrocell level it is projected from; the rest is per-frame set-up and scratch.
+struct Coverage {
+  std::vector<float> ranges;
+  int parts = 0, bw = 0, bh = 0;
+  int cell = 0, gx = 0, gy = 0, gz = 0;
+  const uint8_t* empty = nullptr;
+  Vec3 r_l, r_x, r_y;
+  double x0 = 0, y0 = 0;
+  std::vector<std::vector<double>> lattice;  // per part
+};
+
 inline constexpr int kCoverageBlock = 4;  // pixels; every SIMD packet lies inside one block
 
 // The coverage of c (c.ess, camera, image size) into cov (render.h), in `parts` pieces that

@@ -582,6 +582,9 @@ namespace {
 constexpr int kMaxImageSide = 16384;
 }
 
+Renderer::Renderer(int threads) : pool_(threads > 0 ? threads - 1 : -1), coverage_(std::make_unique<Coverage>()) {}
+Renderer::~Renderer() = default;
+
 RenderStats Renderer::render(const Scene& scene, const Camera& camera, const RenderOptions& opts, Frame& out,
                              const CancelToken* cancel) {
   if (opts.width <= 0 || opts.height <= 0 || opts.width > kMaxImageSide || opts.height > kMaxImageSide)
@@ -650,15 +653,15 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
   const int threads = opts.threads > 0 ? std::min(opts.threads, pool_.max_threads()) : pool_.max_threads();
   // The ESS coverage is the frame's first phase, one part per thread.
   int coverage_parts = 0;
-  if (c.ess && kernel != tile_scalar && kernel != tile_reference && ess_coverage_plan(c, coverage_, threads)) {
-    coverage_parts = coverage_.parts;
-    c.coverage = coverage_.ranges.data();
-    c.coverage_w = coverage_.bw;
-    c.coverage_parts = coverage_.parts;
-    c.coverage_stride = size_t(coverage_.bw) * size_t(coverage_.bh) * 2;
-    c.coverage_walk = coverage_.cell != c.ess->cell;
+  if (c.ess && kernel != tile_scalar && kernel != tile_reference && ess_coverage_plan(c, *coverage_, threads)) {
+    coverage_parts = coverage_->parts;
+    c.coverage = coverage_->ranges.data();
+    c.coverage_w = coverage_->bw;
+    c.coverage_parts = coverage_->parts;
+    c.coverage_stride = size_t(coverage_->bw) * size_t(coverage_->bh) * 2;
+    c.coverage_walk = coverage_->cell != c.ess->cell;
   }
-  const auto coverage_job = [&](int part, int) { ess_coverage_part(c, coverage_, part); };
+  const auto coverage_job = [&](int part, int) { ess_coverage_part(c, *coverage_, part); };
   const ThreadPool::Fn coverage_part = std::ref(coverage_job);
   slots_.assign(size_t(threads), Slot{});
   std::vector<Slot>& slots = slots_;

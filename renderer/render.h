@@ -117,24 +117,14 @@ struct CancelToken {
   bool cancelled() const { return generation && generation->load(std::memory_order_relaxed) != expected; }
 };
 
-// The ESS screen coverage of a frame (kernel.h, ess_coverage_plan() and _part()): ranges holds
-// `parts` copies (one per part, the kernels take their union) of {t_min, t_max} per block of
-// kCoverageBlock^2 pixels, row-major, bw x bh blocks; cell and gx, gy, gz, empty are the
-// macrocell level it is projected from; the rest is per-frame set-up and scratch.
-struct Coverage {
-  std::vector<float> ranges;
-  int parts = 0, bw = 0, bh = 0;
-  int cell = 0, gx = 0, gy = 0, gz = 0;
-  const uint8_t* empty = nullptr;
-  Vec3 r_l, r_x, r_y;
-  double x0 = 0, y0 = 0;
-  std::vector<std::vector<double>> lattice;  // per part
-};
+// The ESS screen coverage of a frame: kernel scratch, defined in kernel.h.
+struct Coverage;
 
 class Renderer {
  public:
   // threads = 0: one per hardware thread.
-  explicit Renderer(int threads = 0) : pool_(threads > 0 ? threads - 1 : -1) {}
+  explicit Renderer(int threads = 0);
+  ~Renderer();
   // Throws Error when the options cannot be met (an ISA this CPU lacks, a method whose table the
   // scene lacks, an empty image).
   RenderStats render(const Scene& scene, const Camera& camera, const RenderOptions& opts, Frame& out,
@@ -149,7 +139,7 @@ class Renderer {
   };
   ThreadPool pool_;
   std::vector<Slot> slots_;         // reused: no allocation per frame
-  Coverage coverage_;               // ESS screen coverage of the current frame
+  std::unique_ptr<Coverage> coverage_;  // ESS screen coverage of the current frame (reused)
 };
 
 // One-shot convenience (a temporary pool).
