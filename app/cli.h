@@ -91,7 +91,8 @@ void add_volume_options(Parser& p, RawOptions& raw);
 struct SceneOptions {
   std::optional<std::string> tf_path;
   std::optional<TransferFunction> tf;  // from --session (--tf wins, see load_tf_or_default)
-  Method method = Method::preint;
+  // The best quality per millisecond the bench measured (README, "Classification methods").
+  Method method = Method::preint_full;
   double step = 0.5;
   std::optional<double> threshold;
   float ert = 0.004f;
@@ -114,6 +115,10 @@ Camera read_camera(const CameraOptions& c, double radius);
 
 // --threads --isa --layout
 void add_engine_options(Parser& p, RenderOptions& o);
+
+// --shade --ambient --diffuse --specular --specular-power --light --segment-lighting (and the
+// session's lighting). Setting a coefficient or the light alone does not turn shading on.
+void add_shading_options(Parser& p, Shading& s);
 
 // Loads the TF from the path (our JSON or a ParaView preset, see paraview_tf.h), or the volume's
 // default TF.

@@ -10,11 +10,14 @@
 namespace tauview::ui {
 
 struct SceneParams {
-  Method method = Method::preint;
+  Method method = Method::preint_full;  // as `render` (app/cli.h)
   double step = 0.5;
   std::optional<double> threshold;
   std::optional<DataWindow> window;
   int table_size = 256;
+  // Gradient lighting (RenderOptions::shading.on): the tables then carry the moment table and,
+  // for preint-full, the back-weighted 2D table, which shaded pre-integrated frames need.
+  bool shade = false;
 };
 
 struct BuiltScene {
