@@ -181,7 +181,9 @@ for r in rows:
     t, inp, ms, scale, step, pas, canc = r
     t = float(t); assert t > prev, f"t_ms {t} after {prev}"; prev = t
     if inp: assert 0 <= float(inp) <= t, r
-    assert float(ms) > 0 and 0 < float(scale) <= 1 and float(step) > 0, r
+    # A final row may take 0 ms: when the last governed frame was already full quality, the
+    # loop shows it as the final image without rendering it again.
+    assert (float(ms) > 0 or (pas == "final" and float(ms) == 0)) and 0 < float(scale) <= 1 and float(step) > 0, r
     assert pas in ("interactive", "refine", "final"), r
     assert int(canc) >= 0, r
 assert rows[0][1] == "", "the first frame reflects no input"
