@@ -16,7 +16,8 @@ function(tauview_test name)
   # gtest_discover_tests flattens a list of labels into separate properties, so several labels
   # are joined into one ("render-threads"); ctest -L takes a regex, so -L threads still finds it.
   string(REPLACE ";" "-" labels "${T_LABELS}")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}"
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 tauview_test(json_test SOURCES json_test.cpp LABELS unit)
