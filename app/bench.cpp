@@ -34,6 +34,20 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+// The first existing "<dir>/<rel>" over the candidate shared directories, or "".
+std::string find_shared_file(const std::optional<std::string>& shared_dir, const std::string& rel) {
+  std::vector<std::string> dirs;
+  if (shared_dir) dirs.push_back(*shared_dir);
+  dirs.push_back("../shared");
+  if (std::string(TAUVIEW_SHARED_DIR).size()) dirs.push_back(TAUVIEW_SHARED_DIR);
+  for (auto& d : dirs) {
+    std::error_code ec;
+    std::filesystem::path p = std::filesystem::path(d) / rel;
+    if (std::filesystem::is_regular_file(p, ec)) return std::filesystem::weakly_canonical(p, ec).string();
+  }
+  return "";
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -53,19 +67,7 @@ void logf(const BenchConfig& c, const std::string& s) {
   if (c.log) std::fprintf(c.log, "bench: [%6.1f s] %s\n", ms_since(start) / 1e3, s.c_str());
 }
 
-// The first existing "<dir>/<rel>" over the candidate shared directories, or "".
-std::string find_shared(const BenchConfig& c, const std::string& rel) {
-  std::vector<std::string> dirs;
-  if (c.shared_dir) dirs.push_back(*c.shared_dir);
-  dirs.push_back("../shared");
-  if (std::string(TAUVIEW_SHARED_DIR).size()) dirs.push_back(TAUVIEW_SHARED_DIR);
-  for (auto& d : dirs) {
-    std::error_code ec;
-    std::filesystem::path p = std::filesystem::path(d) / rel;
-    if (std::filesystem::is_regular_file(p, ec)) return std::filesystem::weakly_canonical(p, ec).string();
-  }
-  return "";
-}
+std::string find_shared(const BenchConfig& c, const std::string& rel) { return find_shared_file(c.shared_dir, rel); }
 
 std::string load_average() {
   std::ifstream in("/proc/loadavg");

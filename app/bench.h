@@ -178,4 +178,8 @@ std::string format_markdown(const BenchResult& r);
 std::string fmt(const char* f, double v);
 bool same_step(double a, double b);
 
+// The first existing "<dir>/<rel>" over shared_dir, ../shared (from the working directory) and
+// the source tree's ../shared, or "" (the bench scenes' volumes and TFs).
+std::string find_shared_file(const std::optional<std::string>& shared_dir, const std::string& rel);
+
 }  // namespace tauview::bench

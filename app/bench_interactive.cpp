@@ -5,6 +5,8 @@
 // [SECTION] Output: JSON and text
 #include "bench_interactive.h"
 
+#include "bench.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -38,18 +40,7 @@ void logf(const InteractiveConfig& c, const std::string& s) {
 
 // [SECTION] Volumes and scenes
 
-std::string find_file(const InteractiveConfig& c, const std::string& rel) {
-  std::vector<std::string> dirs;
-  if (c.shared_dir) dirs.push_back(*c.shared_dir);
-  dirs.push_back("../shared");
-  if (std::string(TAUVIEW_SHARED_DIR).size()) dirs.push_back(TAUVIEW_SHARED_DIR);
-  for (auto& d : dirs) {
-    std::error_code ec;
-    std::filesystem::path p = std::filesystem::path(d) / rel;
-    if (std::filesystem::is_regular_file(p, ec)) return std::filesystem::weakly_canonical(p, ec).string();
-  }
-  return "";
-}
+std::string find_file(const InteractiveConfig& c, const std::string& rel) { return find_shared_file(c.shared_dir, rel); }
 
 // An N^3 uint8 volume with structure at every scale (a shell, two blobs, a wave inside), like
 // the large bench scene's fallback; the sine factors are separable, computed once per axis.
