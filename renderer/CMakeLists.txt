@@ -16,6 +16,9 @@ add_library(tauview_renderer STATIC
 )
 target_include_directories(tauview_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tauview_renderer PUBLIC Threads::Threads glm::glm PRIVATE tauview_warnings)
+# Default-constructed GLM vectors are zero and quaternions the identity (vec3.h), in every target
+# that includes the renderer's headers (one definition for the whole program).
+target_compile_definitions(tauview_renderer PUBLIC GLM_FORCE_CTOR_INIT)
 
 # SIMD kernels per ISA (adds sources to tauview_renderer).
 include(${CMAKE_CURRENT_SOURCE_DIR}/simd/simd.cmake)

@@ -20,7 +20,7 @@ void Camera::ray(double px, double py, int width, int height, Vec3& origin, Vec3
     dir = forward;
   } else {
     origin = position;
-    dir = normalize(forward + right * (nx * half_extent) + up * (ny * half_extent));
+    dir = glm::normalize(forward + right * (nx * half_extent) + up * (ny * half_extent));
   }
 }
 
@@ -49,26 +49,26 @@ Camera from_inverse_view_projection(const glm::dmat4& inv_vp, bool ortho) {
   }
   const Vec3 p00 = unproject(inv_vp, 0, 0, z), v00 = p00 - base;
   const Vec3 vx = unproject(inv_vp, 1, 0, z) - p00, vy = unproject(inv_vp, 0, 1, z) - p00;
-  const double hx = length(vx), hy = length(vy);
+  const double hx = glm::length(vx), hy = glm::length(vy);
   if (!(hx > 1e-300 && hy > 1e-300)) throw Error("camera matrix has a degenerate image plane");
   c.right = vx * (1.0 / hx);
   c.up = vy * (1.0 / hy);
   c.aspect = hx / hy;
   if (ortho) {
     c.position = p00;
-    c.forward = normalize(unproject(inv_vp, 0, 0, 1) - p00);
+    c.forward = glm::normalize(unproject(inv_vp, 0, 0, 1) - p00);
     c.half_extent = hy;
     return c;
   }
   // v00 = l forward + cx right + cy up with forward orthogonal to right and up (a 2x2 solve, so
   // sheared bases decompose too).
-  const double rr = dot(c.right, c.right), ru = dot(c.right, c.up), uu = dot(c.up, c.up);
+  const double rr = glm::dot(c.right, c.right), ru = glm::dot(c.right, c.up), uu = glm::dot(c.up, c.up);
   const double det = rr * uu - ru * ru;
   if (!(std::abs(det) > 1e-12)) throw Error("camera matrix has a degenerate image plane");
-  const double br = dot(v00, c.right), bu = dot(v00, c.up);
+  const double br = glm::dot(v00, c.right), bu = glm::dot(v00, c.up);
   const double cx = (br * uu - bu * ru) / det, cy = (bu * rr - br * ru) / det;
   const Vec3 w = v00 - c.right * cx - c.up * cy;
-  const double l = length(w);
+  const double l = glm::length(w);
   if (!(l > 1e-300)) throw Error("camera matrix looks along its image plane");
   c.forward = w * (1.0 / l);
   c.half_extent = hy / l;
@@ -82,9 +82,9 @@ Camera framed_camera(Vec3 right, Vec3 up, Vec3 backward, double zoom, double fov
   if (!(radius > 0)) radius = 1;
   if (!(zoom > 0)) zoom = 1;
   Camera c;
-  c.right = normalize(right);
-  c.up = normalize(up);
-  c.forward = -normalize(backward);
+  c.right = glm::normalize(right);
+  c.up = glm::normalize(up);
+  c.forward = -glm::normalize(backward);
   c.ortho = ortho;
   double half_fov = fov_deg * kPi / 360.0;
   double dist = ortho ? 3.0 * radius : radius / std::sin(half_fov);
@@ -106,7 +106,7 @@ Camera orbit_camera(const OrbitParams& p, double radius) {
   double az = p.azimuth_deg * kPi / 180.0, el = p.elevation_deg * kPi / 180.0;
   Vec3 back{std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
   Vec3 right{std::cos(az), 0, -std::sin(az)};
-  Vec3 up = cross(back, right);
+  Vec3 up = glm::cross(back, right);
   return framed_camera(right, up, back, p.zoom, p.fov_deg, p.ortho, p.pan_x, p.pan_y, radius);
 }
 

@@ -1,31 +1,23 @@
-// A minimal double-precision 3-vector for camera and geometry set-up (the kernels use floats).
+// Double-precision 3-vectors for the camera, geometry and ray set-up: GLM's glm::dvec3 (the
+// kernels' SIMD code uses floats). Use GLM's free functions (glm::dot, glm::cross, glm::length,
+// glm::normalize; unqualified calls find them by argument-dependent lookup). They evaluate in the
+// order the hand-written vector did (dot: (x x' + y y') + z z'; normalize: v * (1 / length)), and
+// the project builds with -ffp-contract=off, so images are bit-identical to the old type's.
+// glm::normalize of a zero vector is NaN (the old type returned it unchanged): callers guard.
+//
+// GLM_FORCE_CTOR_INIT (set on tauview_renderer, PUBLIC) makes `Vec3 v;` zero, as before, and a
+// default glm::dquat the identity.
 #pragma once
 
-#include <cmath>
+#ifndef GLM_FORCE_CTOR_INIT
+#error "build with -DGLM_FORCE_CTOR_INIT (renderer/CMakeLists.txt sets it on tauview_renderer)"
+#endif
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
 
 namespace tauview {
 
-struct Vec3 {
-  double x = 0, y = 0, z = 0;
-  constexpr Vec3() = default;
-  constexpr Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
-  double& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
-  double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
-};
-
-constexpr Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-constexpr Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-constexpr Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
-constexpr Vec3 operator*(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-constexpr Vec3 operator*(double s, Vec3 a) { return a * s; }
-constexpr double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-constexpr Vec3 cross(Vec3 a, Vec3 b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline double length(Vec3 a) { return std::sqrt(dot(a, a)); }
-inline Vec3 normalize(Vec3 a) {
-  double l = length(a);
-  return l > 0 ? a * (1.0 / l) : a;
-}
+using Vec3 = glm::dvec3;
 
 }  // namespace tauview

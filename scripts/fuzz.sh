@@ -12,7 +12,7 @@ out=build/fuzz
 mkdir -p "$out/obj" "$out/corpus"
 cxx=${CXX_FUZZ:-clang++}
 flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
-       -fno-sanitize-recover=undefined -Irenderer -Irenderer/io -Itests -DTAUVIEW_HAVE_ITK=0)
+       -fno-sanitize-recover=undefined -Irenderer -Irenderer/io -Itests -DTAUVIEW_HAVE_ITK=0 -DGLM_FORCE_CTOR_INIT)
 # The parsers under test and what they need; ITK is left out (read_itk throws without it).
 sources=(renderer/json.cpp renderer/transfer_function.cpp renderer/volume.cpp renderer/tables.cpp
          renderer/tables_full.cpp renderer/lighting.cpp

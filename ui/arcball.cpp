@@ -8,29 +8,24 @@
 
 namespace tauview::ui {
 
-namespace {
-glm::dvec3 to_glm(Vec3 v) { return {v.x, v.y, v.z}; }
-Vec3 from_glm(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
-}  // namespace
-
 Quat conjugate(const Quat& q) { return glm::conjugate(q); }
 Quat normalized(const Quat& q) {
   const double n = glm::length(q);
   return n > 0 ? q / n : kIdentity;
 }
-Quat quat_from_axis_angle(Vec3 axis, double radians) { return glm::angleAxis(radians, glm::normalize(to_glm(axis))); }
-Vec3 rotate(const Quat& q, Vec3 v) { return from_glm(q * to_glm(v)); }
+Quat quat_from_axis_angle(Vec3 axis, double radians) { return glm::angleAxis(radians, glm::normalize(axis)); }
+Vec3 rotate(const Quat& q, Vec3 v) { return q * v; }
 
 Quat quat_from_basis(Vec3 c0, Vec3 c1, Vec3 c2) {
   // glm::dmat3 takes columns; quat_cast is the trace-based conversion.
-  return normalized(glm::quat_cast(glm::dmat3(to_glm(c0), to_glm(c1), to_glm(c2))));
+  return normalized(glm::quat_cast(glm::dmat3(c0, c1, c2)));
 }
 
 Vec3 arcball_point(double x, double y) {
   double r2 = x * x + y * y;
   // Inside r^2 < 1/2 the sphere; outside the hyperbola z = 1 / (2 r) that meets it smoothly.
   double z = r2 <= 0.5 ? std::sqrt(1.0 - r2) : 0.5 / std::sqrt(r2);
-  return normalize(Vec3{x, y, z});
+  return glm::normalize(Vec3{x, y, z});
 }
 
 void Arcball::set_orbit(const OrbitParams& p) {
@@ -58,10 +53,10 @@ void Arcball::reset() {
 
 void Arcball::drag(double x0, double y0, double x1, double y1) {
   Vec3 a = arcball_point(x0, y0), b = arcball_point(x1, y1);
-  Vec3 axis = cross(a, b);
-  double len = length(axis);
+  Vec3 axis = glm::cross(a, b);
+  double len = glm::length(axis);
   if (len < 1e-12) return;
-  double angle = std::atan2(len, dot(a, b));
+  double angle = std::atan2(len, glm::dot(a, b));
   // The rotation the volume should make in camera space; the camera turns the opposite way.
   Quat r = quat_from_axis_angle(axis, angle);
   orientation = normalized(orientation * conjugate(r));

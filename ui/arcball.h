@@ -16,8 +16,8 @@
 namespace tauview::ui {
 
 // Unit quaternion, GLM's double-precision one: Quat{w, x, y, z}; q * r is the Hamilton product
-// (glm's operator*). Default construction gives the identity here (kIdentity), as GLM leaves it
-// uninitialised.
+// and q * v rotates a Vec3 (glm's operator*). kIdentity names the identity (a default Quat is
+// the identity too, with GLM_FORCE_CTOR_INIT: see vec3.h).
 using Quat = glm::dquat;
 inline constexpr Quat kIdentity{1, 0, 0, 0};
 Quat conjugate(const Quat& q);
