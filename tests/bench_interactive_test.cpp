@@ -9,6 +9,7 @@
 
 #include "bench_interactive.h"
 #include "json.h"
+#include "test_util.h"
 
 namespace tauview {
 namespace {
@@ -63,17 +64,10 @@ TEST(BenchInteractive, JsonHasTheIssuesKeysPerScenario) {
 }
 
 TEST(BenchInteractive, CommandLineWritesTheInteractiveArray) {
-  const std::string cmd = std::string("\"") + TAUVIEW_EXE +
-                          "\" bench --scene interactive --volume builtin:nested-spheres --size 48x40 --threads 2 "
-                          "--json --quiet 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_TRUE(p);
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  ASSERT_EQ(pclose(p), 0);
-  const Json j = Json::parse(out, "bench output");
+  const test::RunResult r = test::run_tauview(
+      "bench --scene interactive --volume builtin:nested-spheres --size 48x40 --threads 2 --json --quiet", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const Json j = Json::parse(r.out, "bench output");
   ASSERT_TRUE(j.find("interactive"));
   check_shape(*j.find("interactive"), "builtin:nested-spheres");
 }

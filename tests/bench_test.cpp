@@ -19,29 +19,14 @@
 #include "json.h"
 #include "report/bench_report.h"
 #include "report/canvas.h"
+#include "test_util.h"
 #include "volume.h"
 
 namespace tauview {
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string out;
-};
-
-// Runs the tauview executable; stderr is dropped unless merge_stderr.
-RunResult run_tauview(const std::string& args, bool merge_stderr) {
-  std::string cmd = std::string("\"") + TAUVIEW_EXE + "\" " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using test::RunResult;
+using test::run_tauview;
 
 std::string out_dir(const std::string& name) {
   std::string d = std::string(TAUVIEW_TEST_OUTPUT_DIR) + "/bench/" + name;

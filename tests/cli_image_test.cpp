@@ -2,7 +2,6 @@
 // a constant slab whose colour has a closed form, raw files whose name gives dims and type, and
 // the shared neghip volume when ../shared has it.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,27 +11,13 @@
 #include <vector>
 
 #include "io/image_io.h"
+#include "test_util.h"
 
 namespace tauview {
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string out;  // stdout and stderr
-};
-
-RunResult run_tauview(const std::string& args) {
-  std::string cmd = std::string("\"") + TAUVIEW_EXE + "\" " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using test::RunResult;
+using test::run_tauview;
 
 std::string out_dir() {
   std::string d = std::string(TAUVIEW_TEST_OUTPUT_DIR) + "/cli_image";

@@ -16,23 +16,15 @@
 namespace tauview {
 namespace {
 
+using test::kTableMethods;
+using test::ortho_z;
 using test::prepare;
 
 RenderOptions opts(Method m, int w, int h, Isa isa = Isa::scalar) {
-  RenderOptions o;
-  o.method = m;
-  o.width = w, o.height = h;
-  o.ert = 0;
+  RenderOptions o = test::scalar_options(m, w, h);
   o.isa = isa;
-  o.threads = 1;
   o.reference_step = 1.0 / 8;
   return o;
-}
-
-Camera ortho_z(double radius) {
-  OrbitParams p;
-  p.ortho = true;
-  return orbit_camera(p, radius);
 }
 
 // [SECTION] Colour on a constant slab
@@ -252,9 +244,6 @@ RandomScene random_scene(std::mt19937& rng) {
   if (uni(0, 1) < 0.5) r.threshold = uni(10, 120);
   return r;
 }
-
-constexpr Method kTableMethods[] = {Method::standard, Method::preint, Method::preint_simple, Method::preint_exact,
-                                    Method::preint_full};
 
 // Every SIMD ISA the machine has gives the scalar loop's image (1e-6: the kernels share one
 // source; see simd_kernel_test.cpp), on random scenes, thresholds and cameras.

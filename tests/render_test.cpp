@@ -15,27 +15,11 @@ namespace {
 
 using test::compare;
 using test::identical;
+using test::kTableMethods;
+using test::ortho_z;
 using test::prepare;
 
-constexpr Method kTableMethods[] = {Method::standard, Method::preint, Method::preint_simple, Method::preint_exact,
-                                    Method::preint_full};
-
-// Camera on +z looking down -z, orthographic, framing the whole box.
-Camera ortho_z(double radius) {
-  OrbitParams p;
-  p.ortho = true;
-  return orbit_camera(p, radius);
-}
-
-RenderOptions opts(Method m, int w = 32, int h = 32) {
-  RenderOptions o;
-  o.method = m;
-  o.width = w, o.height = h;
-  o.ert = 0;
-  o.isa = Isa::scalar;
-  o.threads = 1;
-  return o;
-}
+RenderOptions opts(Method m, int w = 32, int h = 32) { return test::scalar_options(m, w, h); }
 
 // [SECTION] Constant slab: alpha = 1 - exp(-tau L)
 

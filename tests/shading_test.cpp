@@ -15,22 +15,15 @@ namespace {
 
 using test::compare;
 using test::identical;
+using test::kTableMethods;
 using test::prepare;
-
-constexpr Method kTableMethods[] = {Method::standard, Method::preint, Method::preint_simple, Method::preint_exact,
-                                    Method::preint_full};
 
 const char* kTf = R"({"unit_distance": 1.0,
   "opacity": [[0, 0.0], [60, 0.0], [90, 0.25], [130, 0.05], [180, 0.3], [255, 0.6]],
   "color": [[0, 0.0, 0.0, 1.0], [90, 0.1, 0.4, 1.0], [130, 0.1, 0.9, 0.3], [180, 1.0, 0.9, 0.1], [255, 1.0, 0.2, 0.1]]})";
 
 RenderOptions opts(Method m, int w = 40, int h = 40) {
-  RenderOptions o;
-  o.method = m;
-  o.width = w, o.height = h;
-  o.ert = 0;
-  o.isa = Isa::scalar;
-  o.threads = 1;
+  RenderOptions o = test::scalar_options(m, w, h);
   o.reference_step = 1.0 / 8;
   return o;
 }
@@ -299,20 +292,9 @@ namespace {
 // Metric: max per-channel absolute difference. The issue allows 1/255; the kernels perform the
 // scalar loop's float operations in its order (as the unshaded ones), so 1e-6 is asserted.
 
-Volume to_u16_shading(const Volume& v8) {
-  Volume v = v8;
-  v.is16 = true;
-  v.source_type = SampleType::u16;
-  v.data16.resize(v8.data8.size());
-  for (size_t i = 0; i < v8.data8.size(); ++i) v.data16[i] = uint16_t(v8.data8[i] * 257 + (i % 5) * 13);
-  v.data8.clear();
-  v.value_scale = 1.0 / 257.0;
-  return v;
-}
-
 TEST(ShadingSimd, EveryIsaMatchesScalar) {
   const auto ml = prepare(make_builtin("marschner-lobb"));
-  const auto ml16 = prepare(to_u16_shading(make_builtin("marschner-lobb")));
+  const auto ml16 = prepare(test::to_u16(make_builtin("marschner-lobb"), 5, 13));
   const auto spheres = test::spheres();
   const TransferFunction tf = parse_tf(kTf, "tf");
   int tested = 0;

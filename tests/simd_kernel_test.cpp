@@ -39,18 +39,6 @@ const char* kOpaqueTf = R"({"unit_distance": 1.0,
   "opacity": [[0, 0.0], [40, 0.0], [90, 0.8], [255, 0.95]],
   "color": [[0, 1.0, 0.0, 0.0], [128, 0.2, 1.0, 0.3], [255, 0.1, 0.2, 1.0]]})";
 
-// Marschner-Lobb stored as uint16 (value = stored / 257, so the same TF applies).
-Volume to_u16(const Volume& v8) {
-  Volume v = v8;
-  v.is16 = true;
-  v.source_type = SampleType::u16;
-  v.data16.resize(v8.data8.size());
-  for (size_t i = 0; i < v8.data8.size(); ++i) v.data16[i] = uint16_t(v8.data8[i] * 257 + (i % 7) * 11);
-  v.data8.clear();
-  v.value_scale = 1.0 / 257.0;
-  return v;
-}
-
 struct Case {
   std::string name;
   std::shared_ptr<const PreparedVolume> volume;
@@ -73,7 +61,7 @@ std::shared_ptr<const PreparedVolume> prepared(const std::string& which) {
     return spheres;
   }
   if (which == "ml16") {
-    if (!ml16) ml16 = std::make_shared<PreparedVolume>(to_u16(make_builtin("marschner-lobb")));
+    if (!ml16) ml16 = std::make_shared<PreparedVolume>(test::to_u16(make_builtin("marschner-lobb"), 7, 11));
     return ml16;
   }
   if (!ramp16) ramp16 = std::make_shared<PreparedVolume>(make_ramp_x({40, 33, 27}, 0, 60000, true));
@@ -117,8 +105,6 @@ std::vector<Case> cases() {
 }
 
 [[maybe_unused]] const Isa kIsas[] = {Isa::sse4, Isa::avx2, Isa::avx512};
-[[maybe_unused]] const Method kMethods[] = {Method::standard, Method::preint, Method::preint_simple, Method::preint_exact,
-                     Method::preint_full};
 
 struct Rendered {
   Frame frame;
@@ -339,7 +325,7 @@ std::string param_name(const ::testing::TestParamInfo<std::tuple<Isa, Method>>& 
   return n;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllIsas, SimdKernel, ::testing::Combine(::testing::ValuesIn(kIsas), ::testing::ValuesIn(kMethods)),
+INSTANTIATE_TEST_SUITE_P(AllIsas, SimdKernel, ::testing::Combine(::testing::ValuesIn(kIsas), ::testing::ValuesIn(test::kTableMethods)),
                          param_name);
 
 #endif  // TAUVIEW_SIMD_THREADS_ONLY
