@@ -66,6 +66,11 @@ struct KernelContext {
   const uint32_t* shaded8 = nullptr;
   const uint64_t* shaded16 = nullptr;
   float grad_scale[3] = {1, 1, 1};  // cell gradients: voxel -> world units (1 / spacing)
+  // Gradient opacity (light.go): the magnitudes (PreparedVolume::gradient_magnitude16, with
+  // the precomputed gradients) and their unit (data units per world unit per count); the cell
+  // gradient's magnitude is |g| value_scale.
+  const uint16_t* gmag16 = nullptr;
+  float gmag_scale = 0, value_scale = 1;
   // ESS screen coverage (SIMD kernels): per block of kCoverageBlock^2 pixels, the range of ray
   // parameters t (world distance along the ray) at which its rays can meet a non-empty
   // macrocell: {t_min, t_max}, empty (t_min > t_max) when the projections of those cells' boxes,

@@ -31,10 +31,12 @@ struct LitSample {
   float s = 0;
   float g[3] = {0, 0, 0};
   float D = 0, S = 0;
+  float f = 1;  // gradient opacity's factor (1 when it is off)
 };
 
-// Value (table coordinate, as sample_at) and gradient at voxel coordinates.
-inline float sample_grad_at(const KernelContext& c, float x, float y, float z, float g[3]) {
+// Value (table coordinate, as sample_at) and gradient at voxel coordinates; with mag, also the
+// gradient magnitude for gradient opacity (data units per world unit).
+inline float sample_grad_at(const KernelContext& c, float x, float y, float z, float g[3], float* mag = nullptr) {
   int ix, iy, iz;
   float fx, fy, fz;
   cell_coord(x, c.nx, ix, fx);
@@ -59,6 +61,11 @@ inline float sample_grad_at(const KernelContext& c, float x, float y, float z, f
       }
     }
     for (int a = 0; a < 3; ++a) g[a] = sample_corners(q[a], fx, fy, fz);
+    if (mag) {
+      float m[8];
+      for (int k = 0; k < 8; ++k) m[k] = float(c.gmag16[idx[k]]);
+      *mag = sample_corners(m, fx, fy, fz) * c.gmag_scale;
+    }
   } else {
     if (c.red8) {
       const uint64_t w = c.red8[(size_t(iz) * (c.ny - 1) + size_t(iy)) * (c.nx - 1) + size_t(ix)];
@@ -79,13 +86,20 @@ inline float sample_grad_at(const KernelContext& c, float x, float y, float z, f
     g[0] = lerp(lerp(dx[0], dx[1], fy), lerp(dx[2], dx[3], fy), fz) * c.grad_scale[0];
     g[1] = lerp(lerp(dy[0], dy[1], fx), lerp(dy[2], dy[3], fx), fz) * c.grad_scale[1];
     g[2] = lerp(lerp(dz[0], dz[1], fx), lerp(dz[2], dz[3], fx), fy) * c.grad_scale[2];
+    if (mag) *mag = std::sqrt((g[0] * g[0] + g[1] * g[1]) + g[2] * g[2]) * c.value_scale;
   }
   const float s = sample_corners(v, fx, fy, fz);
   return std::clamp(s * c.coord_scale + c.coord_offset, 0.0f, c.table_top);
 }
 
 inline void lit_sample_at(const KernelContext& c, float x, float y, float z, LitSample& out) {
-  out.s = sample_grad_at(c, x, y, z, out.g);
+  if (c.light.go) {
+    float mag;
+    out.s = sample_grad_at(c, x, y, z, out.g, &mag);
+    out.f = gradient_opacity_factor(c.light, mag);
+  } else {
+    out.s = sample_grad_at(c, x, y, z, out.g);
+  }
   light_sample(c.light, out.g, out.D, out.S);
 }
 
@@ -108,14 +122,34 @@ inline void preint_moment(const BakedTables& t, float sf, float sb, const Rgba& 
   for (int ch = 0; ch < 4; ++ch) B[ch] = std::clamp((m[ch] * inv - sf * a[ch]) * inv, 0.0f, a[ch]);
 }
 
+// The opacity of a 1D pre-integrated segment of optical depth x (classify_segment()'s).
+inline float segment_alpha(Method m, float x) {
+  switch (m) {
+    case Method::preint: return alpha_four_lines(x);
+    case Method::preint_simple: return std::min(x, 1.0f);
+    default: return one_minus_exp_neg(x);  // preint-exact, and preint-full's partial segment
+  }
+}
+
+// Gradient opacity on a segment whose opacity is out.a and colour out.rgb (any self-attenuated
+// form: a point sample, preint-full's table): the extinction scaled by fo, so alpha' = 1 - (1 -
+// alpha)^fo, and the colour keeps its ratio to the opacity.
+inline void scale_segment(Rgba& out, float fo) {
+  const float a = scale_alpha(out.a, fo);
+  const float k = out.a > 0.0f ? a / out.a : 0.0f;
+  out = {out.r * k, out.g * k, out.b * k, a};
+}
+
 // classify_segment() lit: front f (previous sample), back b (current). frac < 1: the partial
-// last segment.
+// last segment. With gradient opacity, the extinction is scaled by b.f (standard) or the mean
+// of both ends' f.
 inline bool classify_segment_shaded(const KernelContext& c, Method m, const LitSample& f, const LitSample& b,
                                     float frac, Rgba& out) {
   Rgba e;
   if (!classify_segment(c, m, f.s, b.s, frac, e)) return false;
   if (m == Method::standard) {
     out = {e.r * b.D + e.a * b.S, e.g * b.D + e.a * b.S, e.b * b.D + e.a * b.S, e.a};
+    if (c.light.go) scale_segment(out, b.f);
     return true;
   }
   float Df = f.D, Db = b.D, Sf = f.S, Sb = b.S;
@@ -124,27 +158,33 @@ inline bool classify_segment_shaded(const KernelContext& c, Method m, const LitS
     light_sample(c.light, g, Df, Sf);
     Db = Df, Sb = Sf;
   }
+  const float fo = (f.f + b.f) * 0.5f;
   if (m == Method::preint_full && frac == 1.0f) {
     if (c.tables->full_back.empty()) {  // no lit companion table: the trapezoid
       const float D = (Df + Db) * 0.5f, S = (Sf + Sb) * 0.5f;
       out = {e.r * D + e.a * S, e.g * D + e.a * S, e.b * D + e.a * S, e.a};
-      return true;
+    } else {
+      // Lum et al. with self-attenuation: the back-weighted 2D table (tables.h full_back).
+      const Rgba k = full_lookup(c.tables->full_back.data(), c.tables->size, f.s, b.s);
+      const float spec = Sf * (e.a - k.a) + Sb * k.a;
+      out = {(e.r - k.r) * Df + k.r * Db + spec, (e.g - k.g) * Df + k.g * Db + spec,
+             (e.b - k.b) * Df + k.b * Db + spec, e.a};
     }
-    // Lum et al. with self-attenuation: the back-weighted 2D table (tables.h full_back).
-    const Rgba k = full_lookup(c.tables->full_back.data(), c.tables->size, f.s, b.s);
-    const float spec = Sf * (e.a - k.a) + Sb * k.a;
-    out = {(e.r - k.r) * Df + k.r * Db + spec, (e.g - k.g) * Df + k.g * Db + spec,
-           (e.b - k.b) * Df + k.b * Db + spec, e.a};
+    if (c.light.go) scale_segment(out, fo);
     return true;
   }
-  // e = {A frac, alpha}: A again, for the moment weights.
+  // e = {A frac, alpha}: A again, for the moment weights. Gradient opacity scales A (the
+  // average extinction-weighted colour and the extinction) by fo, so the opacity is the
+  // method's of A.a frac fo: exactly the 1D model with tau scaled.
   const Rgba A = preint_average(c.tables->summed.data(), c.tables->size, std::min(f.s, b.s), std::max(f.s, b.s));
   float B[4];
   preint_moment(*c.tables, f.s, b.s, A, B);
   const float w = A.a > 0.0f ? B[3] / A.a : 0.5f;
+  float scale = frac;
+  if (c.light.go) e.a = segment_alpha(m, A.a * frac * fo), scale = frac * fo;
   const float spec = e.a * (Sf + w * (Sb - Sf));
-  out = {((A.r - B[0]) * Df + B[0] * Db) * frac + spec, ((A.g - B[1]) * Df + B[1] * Db) * frac + spec,
-         ((A.b - B[2]) * Df + B[2] * Db) * frac + spec, e.a};
+  out = {((A.r - B[0]) * Df + B[0] * Db) * scale + spec, ((A.g - B[1]) * Df + B[1] * Db) * scale + spec,
+         ((A.b - B[2]) * Df + B[2] * Db) * scale + spec, e.a};
   return true;
 }
 
@@ -163,6 +203,9 @@ inline void trace_tail_shaded(const KernelContext& c, const RaySetup& r, const L
 uint64_t trace_ray_scalar_shaded(const KernelContext& c, const RaySetup& r, RayState& st);
 // tile_reference()'s shaded ray (render_shading.cpp): colour and translucency of pixel (px, py).
 void reference_ray_shaded(const KernelContext& c, int px, int py, double col[3], double& trans, TileStats& stats);
+// `reference`'s ray in voxel coordinates (o + t d, t in [t_in, t_out]) clipped to the own box
+// of c.opts.piece (a no-op without one); false when nothing is left (render_shading.cpp).
+bool clip_to_piece(const KernelContext& c, const double ov[3], const double dv[3], double& t_in, double& t_out);
 // Sets c's shading fields from c.opts, c.volume and c.camera (render_shading.cpp).
 void setup_shading(KernelContext& c);
 

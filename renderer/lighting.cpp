@@ -39,6 +39,30 @@ std::string light_name(const Shading& s) {
   return buf;
 }
 
+void parse_gradient_opacity(const std::string& text, Shading& s) {
+  if (text == "off") {
+    s.gradient_opacity = false;
+    return;
+  }
+  double lo = 0, hi = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf%c", &lo, &hi, &tail) == 2 && std::isfinite(lo) && std::isfinite(hi) &&
+      lo >= 0 && lo < hi) {
+    s.gradient_opacity = true;
+    s.gradient_lo = lo, s.gradient_hi = hi;
+    return;
+  }
+  throw Error("--gradient-opacity: expected off or LO,HI with 0 <= LO < HI (data units per world unit), got '" +
+              text + "'");
+}
+
+std::string gradient_opacity_name(const Shading& s) {
+  if (!s.gradient_opacity) return "off";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g,%g", s.gradient_lo, s.gradient_hi);
+  return buf;
+}
+
 void validate(const Shading& s) {
   auto coeff = [](double v, const char* what) {
     if (!(v >= 0 && v <= 10)) throw Error(std::string(what) + " must be in [0, 10]");
@@ -49,6 +73,9 @@ void validate(const Shading& s) {
   if (!(s.specular_power >= 1 && s.specular_power <= 128)) throw Error("specular power must be in [1, 128]");
   if (!std::isfinite(s.light_azimuth) || !std::isfinite(s.light_elevation))
     throw Error("light direction must be finite");
+  if (s.gradient_opacity &&
+      !(std::isfinite(s.gradient_lo) && std::isfinite(s.gradient_hi) && s.gradient_lo >= 0 && s.gradient_lo < s.gradient_hi))
+    throw Error("gradient opacity needs finite bounds with 0 <= lo < hi");
 }
 
 LightSetup make_light_setup(const Shading& s, const Camera& cam) {
@@ -63,6 +90,8 @@ LightSetup make_light_setup(const Shading& s, const Camera& cam) {
   LightSetup L;
   for (int a = 0; a < 3; ++a) L.l[a] = float(l[a]), L.h[a] = float(h[a]);
   L.ka = float(s.ambient), L.kd = float(s.diffuse), L.ks = float(s.specular), L.p = float(s.specular_power);
+  L.go = s.gradient_opacity;
+  if (L.go) L.go_lo = float(s.gradient_lo), L.go_inv = float(1.0 / (s.gradient_hi - s.gradient_lo));
   return L;
 }
 

@@ -36,18 +36,32 @@ struct Shading {
   bool headlight = true;
   double light_azimuth = 0, light_elevation = 0;
   SegmentLighting segments = SegmentLighting::interpolated;
+  // Gradient-magnitude opacity modulation (Slicer's "gradient opacity"), off by default: each
+  // sample's extinction is scaled by f = clamp((|g| - lo) / (hi - lo), 0, 1), |g| being the
+  // trilinear interpolation of the voxels' central-difference gradient magnitudes in data units
+  // per world unit (the cell-gradient fallback: its own gradient's magnitude). lo > 0 makes flat
+  // regions transparent; a segment takes the mean of its two ends' f (standard: its sample's).
+  bool gradient_opacity = false;
+  double gradient_lo = 0, gradient_hi = 1;
 };
 
 // "head" or "fixed:AZ,EL"; throws Error otherwise.
 void parse_light(const std::string& text, Shading& s);
 std::string light_name(const Shading& s);
-// Throws Error for a coefficient outside [0, 10], a power outside [1, 128] or a non-finite angle.
+// "LO,HI" (turns gradient opacity on) or "off"; throws Error otherwise (see validate()).
+void parse_gradient_opacity(const std::string& text, Shading& s);
+std::string gradient_opacity_name(const Shading& s);  // "off" or "LO,HI"
+// Throws Error for a coefficient outside [0, 10], a power outside [1, 128], a non-finite angle,
+// or gradient opacity bounds that are not finite with 0 <= lo < hi.
 void validate(const Shading& s);
 
 // The per-frame constants of the light model, in float.
 struct LightSetup {
   float l[3] = {0, 0, 1}, h[3] = {0, 0, 1};
   float ka = 0.1f, kd = 0.7f, ks = 0.2f, p = 10;
+  // Gradient opacity (Shading::gradient_opacity): f = clamp((|g| - go_lo) go_inv, 0, 1).
+  bool go = false;
+  float go_lo = 0, go_inv = 1;
 };
 LightSetup make_light_setup(const Shading& s, const Camera& cam);
 
@@ -110,6 +124,19 @@ inline void light_sample(const LightSetup& L, const float g[3], float& D, float&
   const float nh = std::min(std::abs(((g[0] * L.h[0] + g[1] * L.h[1]) + g[2] * L.h[2]) * inv), 1.0f);
   D = L.ka + L.kd * nl;
   S = L.ks * pow01(nh, L.p);
+}
+
+// Gradient opacity's factor of a sample whose gradient magnitude is mag.
+inline float gradient_opacity_factor(const LightSetup& L, float mag) {
+  return std::clamp((mag - L.go_lo) * L.go_inv, 0.0f, 1.0f);
+}
+
+// The opacity of a segment of opacity alpha whose extinction is scaled by f in [0, 1]:
+// 1 - (1 - alpha)^f (exactly 1 for an opaque segment with f > 0, 0 for f = 0).
+inline float scale_alpha(float alpha, float f) {
+  if (!(f > 0.0f)) return 0.0f;
+  const float t = 1.0f - alpha;
+  return t < 1.17549435e-38f ? 1.0f : 1.0f - exp2_neg(f * log2_pos(t));
 }
 
 }  // namespace tauview

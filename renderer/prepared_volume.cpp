@@ -109,30 +109,57 @@ const uint16_t* PreparedVolume::redundant16() const {
 
 namespace {
 
-// Central differences in world units at every voxel (one-sided on the faces), normalised and
-// quantised to `scale` (127 or 32767); emit(index, stored value, qx, qy, qz).
-template <class T, class Emit>
-void build_gradients(const Volume& v, const std::vector<T>& src, float scale, Emit emit) {
+// The central difference in world units (stored units per world unit) at voxel (x, y, z),
+// one-sided on the faces.
+template <class T>
+void central_gradient(const Volume& v, const std::vector<T>& src, int x, int y, int z, double g[3]) {
   const int n[3] = {v.dims[0], v.dims[1], v.dims[2]};
   const size_t stride[3] = {1, size_t(n[0]), size_t(n[0]) * size_t(n[1])};
-  const double inv_sp[3] = {1.0 / v.spacing.x, 1.0 / v.spacing.y, 1.0 / v.spacing.z};
-  for (int z = 0; z < n[2]; ++z)
-    for (int y = 0; y < n[1]; ++y)
-      for (int x = 0; x < n[0]; ++x) {
-        const int p[3] = {x, y, z};
-        const size_t i = v.index(x, y, z);
+  const double sp[3] = {v.spacing.x, v.spacing.y, v.spacing.z};
+  const int p[3] = {x, y, z};
+  const size_t i = v.index(x, y, z);
+  for (int a = 0; a < 3; ++a) {
+    const size_t lo = p[a] > 0 ? i - stride[a] : i, hi = p[a] + 1 < n[a] ? i + stride[a] : i;
+    const double span = (p[a] > 0) + (p[a] + 1 < n[a]);
+    g[a] = (double(src[hi]) - double(src[lo])) / span * (1.0 / sp[a]);
+  }
+}
+
+// Every voxel's central difference; emit(index, g).
+template <class T, class Emit>
+void for_each_gradient(const Volume& v, const std::vector<T>& src, Emit emit) {
+  for (int z = 0; z < v.dims[2]; ++z)
+    for (int y = 0; y < v.dims[1]; ++y)
+      for (int x = 0; x < v.dims[0]; ++x) {
         double g[3];
-        for (int a = 0; a < 3; ++a) {
-          const size_t lo = p[a] > 0 ? i - stride[a] : i, hi = p[a] + 1 < n[a] ? i + stride[a] : i;
-          const double span = (p[a] > 0) + (p[a] + 1 < n[a]);
-          g[a] = (double(src[hi]) - double(src[lo])) / span * inv_sp[a];
-        }
-        const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-        int q[3] = {0, 0, 0};
-        if (len > 0)
-          for (int a = 0; a < 3; ++a) q[a] = int(std::lround(g[a] / len * scale));
-        emit(i, src[i], q[0], q[1], q[2]);
+        central_gradient(v, src, x, y, z, g);
+        emit(v.index(x, y, z), g);
       }
+}
+
+// The gradients normalised and quantised to `scale` (127 or 32767); emit(index, stored value,
+// qx, qy, qz).
+template <class T, class Emit>
+void build_gradients(const Volume& v, const std::vector<T>& src, float scale, Emit emit) {
+  for_each_gradient(v, src, [&](size_t i, const double g[3]) {
+    const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    int q[3] = {0, 0, 0};
+    if (len > 0)
+      for (int a = 0; a < 3; ++a) q[a] = int(std::lround(g[a] / len * scale));
+    emit(i, src[i], q[0], q[1], q[2]);
+  });
+}
+
+// The gradient magnitudes in data units per world unit, quantised to 65535 at their maximum.
+template <class T>
+void build_magnitudes(const Volume& v, const std::vector<T>& src, uint16_t* out, double& max_out) {
+  const double unit = std::abs(v.value_scale);
+  auto mag = [&](const double g[3]) { return std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * unit; };
+  double top = 0;
+  for_each_gradient(v, src, [&](size_t, const double g[3]) { top = std::max(top, mag(g)); });
+  const double q = top > 0 ? 65535.0 / top : 0.0;
+  for_each_gradient(v, src, [&](size_t i, const double g[3]) { out[i] = uint16_t(std::lround(mag(g) * q)); });
+  max_out = top;
 }
 
 }  // namespace
@@ -165,6 +192,20 @@ const uint64_t* PreparedVolume::shaded16() const {
     shaded_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   });
   return shaded16_.get();
+}
+
+const uint16_t* PreparedVolume::gradient_magnitude16() const {
+  std::call_once(magnitude_once_, [&] {
+    magnitude16_.reset(static_cast<uint16_t*>(layout_buffer(gradient_magnitude_bytes())));
+    if (volume_.is16) build_magnitudes(volume_, volume_.data16, magnitude16_.get(), magnitude_max_);
+    else build_magnitudes(volume_, volume_.data8, magnitude16_.get(), magnitude_max_);
+  });
+  return magnitude16_.get();
+}
+
+double PreparedVolume::gradient_magnitude_max() const {
+  gradient_magnitude16();
+  return magnitude_max_;
 }
 
 size_t PreparedVolume::redundant_bytes() const {

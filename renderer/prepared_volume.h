@@ -56,6 +56,13 @@ class PreparedVolume {
   size_t shaded_bytes() const { return volume_.voxel_count() * (volume_.is16 ? 8 : 4); }
   // How long building the shading layout took (0 before it was built).
   double shaded_build_ms() const { return shaded_ms_; }
+  // Gradient opacity's magnitudes (lighting.h Shading::gradient_opacity), built on first use:
+  // per voxel, in the plain order, the length of the shading layout's central-difference
+  // gradient in data units per world unit, quantised linearly to uint16 with 65535 at
+  // gradient_magnitude_max() (which builds them too; 0 for a constant volume). 2 bytes per voxel.
+  const uint16_t* gradient_magnitude16() const;
+  double gradient_magnitude_max() const;
+  size_t gradient_magnitude_bytes() const { return volume_.voxel_count() * 2; }
 
  private:
   Volume volume_;
@@ -71,6 +78,9 @@ class PreparedVolume {
   mutable std::unique_ptr<uint32_t[], FreeBytes> shaded8_;
   mutable std::unique_ptr<uint64_t[], FreeBytes> shaded16_;
   mutable double shaded_ms_ = 0;
+  mutable std::once_flag magnitude_once_;
+  mutable std::unique_ptr<uint16_t[], FreeBytes> magnitude16_;
+  mutable double magnitude_max_ = 0;
 };
 
 // Which macrocells the current tables make empty (the TF, with the threshold folded in, is zero

@@ -20,9 +20,14 @@ void setup_shading(KernelContext& c) {
   const PreparedVolume& pv = *c.volume;
   const Volume& v = pv.volume();
   for (int a = 0; a < 3; ++a) c.grad_scale[a] = float(1.0 / v.spacing[a]);
+  c.value_scale = float(std::abs(v.value_scale));
   if (m != Method::reference && pv.shaded_bytes() <= c.opts.gradient_budget) {
     if (v.is16) c.shaded16 = pv.shaded16();
     else c.shaded8 = pv.shaded8();
+    if (c.light.go) {
+      c.gmag16 = pv.gradient_magnitude16();
+      c.gmag_scale = float(pv.gradient_magnitude_max() / 65535.0);
+    }
   }
 }
 
@@ -74,13 +79,35 @@ bool intersect_box_voxels(const double o[3], const double d[3], const int n[3], 
   return t_out > t_in;
 }
 
+}  // namespace
+
+bool clip_to_piece(const KernelContext& c, const double ov[3], const double dv[3], double& t_in, double& t_out) {
+  if (!c.opts.piece) return true;
+  const RenderOptions::Piece& pc = *c.opts.piece;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = (pc.own_lo[a] - c.box_min[a]) / c.spacing[a], hi = (pc.own_hi[a] - c.box_min[a]) / c.spacing[a];
+    if (std::abs(dv[a]) < 1e-300) {
+      if (!(ov[a] >= lo && ov[a] < hi)) return false;
+      continue;
+    }
+    double t1 = (lo - ov[a]) / dv[a], t2 = (hi - ov[a]) / dv[a];
+    if (t1 > t2) std::swap(t1, t2);
+    t_in = std::max(t_in, t1), t_out = std::min(t_out, t2);
+    if (!(t_out > t_in)) return false;
+  }
+  return true;
+}
+
+namespace {
+
 struct RefLight {
   Vec3 l, h;
   double ka, kd, ks, p;
 };
 
-// Value and gradient at voxel coordinates p.
-double sample_grad_reference(const KernelContext& c, const double p[3], double g[3]) {
+// Value and gradient at voxel coordinates p; mag: the trilinear interpolation of the corners'
+// gradient magnitudes (data units per world unit).
+double sample_grad_reference(const KernelContext& c, const double p[3], double g[3], double& mag) {
   const Volume& v = c.volume->volume();
   const int n[3] = {c.nx, c.ny, c.nz};
   int i[3];
@@ -92,17 +119,21 @@ double sample_grad_reference(const KernelContext& c, const double p[3], double g
   }
   double val = 0;
   g[0] = g[1] = g[2] = 0;
+  mag = 0;
   for (int k = 0; k < 8; ++k) {
     const int x[3] = {i[0] + (k & 1), i[1] + ((k >> 1) & 1), i[2] + (k >> 2)};
     const double w = ((k & 1) ? f[0] : 1 - f[0]) * ((k & 2) ? f[1] : 1 - f[1]) * ((k & 4) ? f[2] : 1 - f[2]);
     val += w * v.value(v.index(x[0], x[1], x[2]));
+    double gc[3];
     for (int a = 0; a < 3; ++a) {
       int lo[3] = {x[0], x[1], x[2]}, hi[3] = {x[0], x[1], x[2]};
       if (x[a] > 0) --lo[a];
       if (x[a] + 1 < n[a]) ++hi[a];
       const double d = v.value(v.index(hi[0], hi[1], hi[2])) - v.value(v.index(lo[0], lo[1], lo[2]));
-      g[a] += w * d / double(hi[a] - lo[a]) / v.spacing[a];
+      gc[a] = d / double(hi[a] - lo[a]) / v.spacing[a];
+      g[a] += w * gc[a];
     }
+    mag += w * std::sqrt(gc[0] * gc[0] + gc[1] * gc[1] + gc[2] * gc[2]);
   }
   return val;
 }
@@ -134,7 +165,7 @@ void reference_ray_shaded(const KernelContext& c, int px, int py, double col[3],
   for (int a = 0; a < 3; ++a) ov[a] = (o[a] - c.box_min[a]) / c.spacing[a], dv[a] = d[a] / c.spacing[a];
   col[0] = col[1] = col[2] = 0, trans = 1;
   double t_in = 0, t_out = 0;
-  if (!intersect_box_voxels(ov, dv, n, t_in, t_out)) return;
+  if (!intersect_box_voxels(ov, dv, n, t_in, t_out) || !clip_to_piece(c, ov, dv, t_in, t_out)) return;
   const double len = t_out - t_in;
   stats.nominal += len / c.step;
   const long steps = std::max(1L, long(std::ceil(len / h_max)));
@@ -142,11 +173,13 @@ void reference_ray_shaded(const KernelContext& c, int px, int py, double col[3],
   for (long i = 0; i < steps && trans > 1e-9; ++i) {
     const double t = t_in + (double(i) + 0.5) * h;
     const double p[3] = {ov[0] + t * dv[0], ov[1] + t * dv[1], ov[2] + t * dv[2]};
-    double g[3];
-    const double s = sample_grad_reference(c, p, g);
+    double g[3], mag;
+    const double s = sample_grad_reference(c, p, g, mag);
     ++stats.samples;
     if (scene.threshold && s < *scene.threshold) continue;
-    const double tau = tf.tau(s);
+    double tau = tf.tau(s);
+    if (sh.gradient_opacity)
+      tau *= std::clamp((mag - sh.gradient_lo) / (sh.gradient_hi - sh.gradient_lo), 0.0, 1.0);
     if (tau <= 0) continue;
     const double alpha = -std::expm1(-tau * h);
     const double gl = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);

@@ -184,3 +184,30 @@ TEST(Pieces, APieceTheRaysMissRendersNothing) {
 
 }  // namespace
 }  // namespace tauview
+
+namespace tauview {
+namespace {
+
+TEST(Pieces, ShadedReferenceHonoursThePiece) {
+  // The shaded reference's central differences at the cut read one plane beyond it: the ghost
+  // plane supplies it, so the halves equal the whole up to the sub-steps' restart at the cut.
+  const Volume& v = test::spheres()->volume();
+  const TransferFunction tf = spheres_tf();
+  for (bool ortho : {false, true}) {
+    const Camera cam = oblique(v.bounding_radius(), ortho);
+    RenderOptions o;
+    o.method = Method::reference, o.width = 48, o.height = 40, o.reference_step = 1.0 / 8;
+    o.shading.on = true;
+    o.shading.headlight = false, o.shading.light_azimuth = 40, o.shading.light_elevation = 30;
+    Scene whole = make_scene(test::spheres(), tf, Method::reference, 0.9, 32.0, default_window(v));
+    const Frame want = test::render(whole, cam, o);
+    auto pieces = render_pieces(v, v.dims[0] / 2, 1, tf, Method::reference, 0.9, cam, o);
+    const Frame got = composite_front_to_back(pieces[1].frame, pieces[0].frame);
+    test::Diff diff = test::compare(got, want);
+    EXPECT_LT(diff.rmse, kReferenceRmse) << "ortho " << ortho;
+    EXPECT_LT(diff.max, kMax) << "ortho " << ortho;
+  }
+}
+
+}  // namespace
+}  // namespace tauview

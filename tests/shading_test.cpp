@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "error.h"
 #include "kernel_shading.h"
 #include "test_util.h"
 
@@ -202,6 +203,78 @@ TEST(ShadingZeroGradient, AmbientOnly) {
       }
       EXPECT_LT(worst, 1e-6f) << method_name(m);
     }
+}
+
+// [SECTION] Gradient opacity: a known factor on the ramp, transparency where the gradient is zero
+
+TEST(ShadingGradientOpacity, RampScalesTheExtinctionByTheKnownFactor) {
+  // The ramp's gradient magnitude is |a| = |(3/1, 2/1.5, 1/0.8)| everywhere (one-sided
+  // differences on the faces are exact too), so f = (|a| - lo) / (hi - lo) at every sample, and
+  // the image is that of the TF whose extinction is f tau (tau interpolates linearly, so
+  // scaling the control points' tau scales all of it). One colour, so preint-full's scaled
+  // table lookup is exact as well.
+  const Volume v = ramp_volume();
+  auto pv = prepare(v);
+  const double mag = std::sqrt(9.0 + (2 / 1.5) * (2 / 1.5) + (1 / 0.8) * (1 / 0.8));
+  const double lo = 2, hi = 5, f = (mag - lo) / (hi - lo);
+  TransferFunction tf;
+  tf.opacity = {{0, 0.0}, {60, 0.0}, {90, 0.3}, {130, 0.1}, {255, 0.5}};
+  tf.color = {{0, 0.9, 0.6, 0.3}, {255, 0.9, 0.6, 0.3}};
+  TransferFunction scaled = tf;
+  for (auto& p : scaled.opacity)
+    p.a = opacity_from_tau(f * tau_from_opacity(p.a, tf.unit_distance), tf.unit_distance);
+  OrbitParams op;
+  op.azimuth_deg = 35, op.elevation_deg = 20;
+  const Camera cam = orbit_camera(op, v.bounding_radius());
+  for (Method m : kAllMethods)
+    for (double d : {0.5, 0.9}) {
+      RenderOptions o = opts(m, 24, 24);
+      o.shading = lit();
+      const Frame want = test::render(make_scene(pv, scaled, m, d, std::nullopt, std::nullopt, 256, true), cam, o);
+      o.shading.gradient_opacity = true, o.shading.gradient_lo = lo, o.shading.gradient_hi = hi;
+      Scene s = make_scene(pv, tf, m, d, std::nullopt, std::nullopt, 256, true);
+      const Frame got = test::render(s, cam, o);
+      o.shading.gradient_opacity = false;
+      const Frame off = test::render(s, cam, o);
+      // Float rounding of the tables and of 1 - (1 - alpha)^f; the factor itself moves the
+      // image by far more.
+      EXPECT_LT(compare(got, want).max, 2e-4f) << method_name(m) << " d " << d;
+      EXPECT_GT(compare(off, want).max, 0.02f) << method_name(m) << " d " << d;
+    }
+}
+
+TEST(ShadingGradientOpacity, ZeroGradientIsTransparentWhenLoIsPositive) {
+  auto pv = prepare(make_constant({17, 17, 17}, 120));
+  const TransferFunction tf = test::constant_tf(0.2, 0.9, 0.5, 0.3);
+  OrbitParams op;
+  op.azimuth_deg = 20;
+  const Camera cam = orbit_camera(op, pv->volume().bounding_radius());
+  for (bool cell : {false, true})
+    for (Method m : kAllMethods) {
+      Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
+      RenderOptions o = opts(m, 16, 16);
+      o.shading = lit();
+      if (cell) o.gradient_budget = 0;
+      EXPECT_GT(test::render(s, cam, o).rgba[(8 * 16 + 8) * 4 + 3], 0.5f) << method_name(m);
+      o.shading.gradient_opacity = true, o.shading.gradient_lo = 0.5, o.shading.gradient_hi = 1;
+      const Frame f = test::render(s, cam, o);
+      for (float x : f.rgba) ASSERT_EQ(x, 0.0f) << method_name(m) << (cell ? " cell gradients" : "");
+    }
+}
+
+TEST(ShadingGradientOpacity, ParseAndValidate) {
+  Shading s;
+  parse_gradient_opacity("10,200", s);
+  EXPECT_TRUE(s.gradient_opacity);
+  EXPECT_EQ(s.gradient_lo, 10);
+  EXPECT_EQ(s.gradient_hi, 200);
+  EXPECT_EQ(gradient_opacity_name(s), "10,200");
+  parse_gradient_opacity("off", s);
+  EXPECT_FALSE(s.gradient_opacity);
+  for (const char* bad : {"5,5", "6,5", "-1,5", "1", "1,2,3", "a,b", "1,inf"})
+    EXPECT_THROW(parse_gradient_opacity(bad, s), Error) << bad;
+  s.gradient_opacity = true, s.gradient_lo = 3, s.gradient_hi = 1;
+  EXPECT_THROW(validate(s), Error);
 }
 
 // [SECTION] The first-moment weights

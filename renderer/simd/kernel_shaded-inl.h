@@ -330,6 +330,7 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
 
 template <Method Mth>
 void run_tile_shaded_store(const KernelContext& c, const KernelTables& kt, const Tile& t, float* out, TileStats& st) {
-  if (c.shaded8) run_tile_shaded<Mth, GStore::g8>(c, kt, t, out, st);
+  if (c.light.go) tile_scalar(c, t, out, st);  // gradient opacity: scalar only
+  else if (c.shaded8) run_tile_shaded<Mth, GStore::g8>(c, kt, t, out, st);
   else run_tile_shaded<Mth, GStore::g16>(c, kt, t, out, st);
 }
