@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # mpi_test.sh N MPIRUN PVBATCH SCRIPT ARGS...: runs SCRIPT on N pvbatch ranks under Xvfb and
 # checks, besides its image checks, that the log shows ordered compositing on and N different
-# piece extents (the mapper's TAUVIEW_PARAVIEW_LOG lines). --force-offscreen-rendering: without
-# it 4 ranks on one Xvfb found "remote rendering not available" and hung in a barrier.
+# piece extents (the mapper's TAUVIEW_PARAVIEW_LOG lines). --force-offscreen-rendering: no
+# window is mapped on the shared Xvfb (started with -noreset, see xvfb.sh for the start-up
+# failures that caused).
 set -uo pipefail
 n=$1 mpirun=$2 pvbatch=$3
 shift 3
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
-# Oversubscribed pvbatch ranks on this 2-core VM now and then hang in a barrier at start-up
-# ("remote rendering not available"): a run that has not finished in 150 s is killed and tried
-# once more, so such a hang costs a retry, while a wrong image still fails at once.
+# A safety net only (the start-up hang's cause, Xvfb's reset, is gone): a run that has not
+# finished in 150 s is killed and tried once more, while a wrong image still fails at once.
 for attempt in 1 2; do
   TAUVIEW_PARAVIEW_LOG=1 PARAVIEW_LOG_RENDERING_VERBOSITY=INFO timeout -k 10 150 \
     "$(dirname "$0")/xvfb.sh" "$mpirun" --allow-run-as-root --oversubscribe -np "$n" "$pvbatch" \

@@ -34,16 +34,19 @@ add_test(NAME paraview_empty_piece
   COMMAND ${pv_dir}/mpi_test.sh 2 ${TAUVIEW_MPIRUN} ${TAUVIEW_PVBATCH} ${pv_dir}/pv_render.py
           --plugin ${pv_plugin} --wavelet 2,2,2 --tf ${pv_tf} --size 64 --min-pixels 1 --out ${pv_out}/cell)
 set_tests_properties(paraview_empty_piece PROPERTIES ENVIRONMENT "TAUVIEW_EXPECT_EXTENTS=1")
-# Four ranks are not in the suite: on this 2-core VM, 4 oversubscribed pvbatch ranks on one Xvfb
-# sometimes report "remote rendering not available" and hang (docs/paraview.md).
+# Four ranks, oversubscribed on 2 cores (the volume split at y = 31 and z = 31, the camera
+# crossing both planes): the same checks as two ranks, four different extents.
+add_test(NAME paraview_four_ranks
+  COMMAND ${pv_dir}/mpi_test.sh 4 ${TAUVIEW_MPIRUN} ${TAUVIEW_PVBATCH} ${pv_dir}/pv_render.py ${pv_common}
+          --out ${pv_out}/four --compare ${pv_out}/one)
 # The ParaView GUI under Xvfb loads the plugin and shows the representation (screenshot:
 # paraview_out/gui/gui.png).
 find_program(TAUVIEW_PARAVIEW_GUI paraview REQUIRED)
 add_test(NAME paraview_gui COMMAND ${pv_dir}/gui_test.sh ${pv_plugin} ${pv_out}/gui ${pv_data})
-set_tests_properties(paraview_two_ranks PROPERTIES DEPENDS paraview_one_rank)
-set_tests_properties(paraview_one_rank paraview_two_ranks paraview_gui paraview_empty_piece PROPERTIES LABELS "paraview" TIMEOUT 400
+set_tests_properties(paraview_two_ranks paraview_four_ranks PROPERTIES DEPENDS paraview_one_rank)
+set_tests_properties(paraview_one_rank paraview_two_ranks paraview_four_ranks paraview_gui paraview_empty_piece PROPERTIES LABELS "paraview" TIMEOUT 400
   # Both start an Xvfb and ParaView's engines: on 2 cores they run one at a time.
   RUN_SERIAL TRUE)
 if(NOT EXISTS ${pv_data})
-  set_tests_properties(paraview_one_rank paraview_two_ranks paraview_gui PROPERTIES DISABLED TRUE)
+  set_tests_properties(paraview_one_rank paraview_two_ranks paraview_four_ranks paraview_gui PROPERTIES DISABLED TRUE)
 endif()
