@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "camera.h"
-#include "io/session.h"
+#include "session.h"
 #include "io/volume_io.h"
 #include "render.h"
 #include "tables.h"

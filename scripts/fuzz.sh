@@ -12,18 +12,18 @@ out=build/fuzz
 mkdir -p "$out/obj" "$out/corpus"
 cxx=${CXX_FUZZ:-clang++}
 flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
-       -fno-sanitize-recover=undefined -Irenderer -Irenderer/io -Itests -DTAUVIEW_HAVE_ITK=0)
+       -fno-sanitize-recover=undefined -Irenderer -Irenderer/io -Iapp/settings -Itests -DTAUVIEW_HAVE_ITK=0)
 # The parsers under test and what they need; ITK is left out (read_itk throws without it).
 sources=(renderer/json.cpp renderer/transfer_function.cpp renderer/volume.cpp renderer/tables.cpp
          renderer/tables_full.cpp renderer/lighting.cpp
          renderer/camera.cpp renderer/io/volume_io.cpp renderer/io/header_probe.cpp renderer/io/dat_reader.cpp
-         renderer/io/itk_reader.cpp renderer/io/paraview_tf.cpp renderer/io/session.cpp tests/fuzz/fuzz_targets.cpp)
+         renderer/io/itk_reader.cpp renderer/io/paraview_tf.cpp app/settings/session.cpp tests/fuzz/fuzz_targets.cpp)
 objs=()
 pids=()
 for s in "${sources[@]}"; do
   o="$out/obj/$(echo "$s" | tr '/' '_').o"
   objs+=("$o")
-  if [ ! -f "$o" ] || [ "$s" -nt "$o" ] || [ -n "$(find renderer tests/fuzz -name '*.h' -newer "$o" -print -quit)" ]; then
+  if [ ! -f "$o" ] || [ "$s" -nt "$o" ] || [ -n "$(find renderer app/settings tests/fuzz -name '*.h' -newer "$o" -print -quit)" ]; then
     "$cxx" "${flags[@]}" -c "$s" -o "$o" &
     pids+=($!)
     if [ ${#pids[@]} -ge 2 ]; then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi

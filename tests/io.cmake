@@ -1,6 +1,6 @@
 # Formats, transfer-function interchange, sessions and bad input (issue 4).
 tauview_test(io_formats_test SOURCES io_formats_test.cpp LABELS unit LIBS ZLIB::ZLIB)
-tauview_test(io_tf_session_test SOURCES io_tf_session_test.cpp LABELS unit)
+tauview_test(io_tf_session_test SOURCES io_tf_session_test.cpp LABELS unit LIBS tauview_settings)
 if(TAUVIEW_HAVE_ITK)
   find_package(ITK 5 QUIET COMPONENTS ITKIOImageBase ITKIOGDCM ITKIOMeta ITKIONIFTI ITKIONRRD ITKIOVTK)
   # Writes a small DICOM series with ITK's GDCM ImageIO, then reads it back through tauview.
@@ -20,7 +20,7 @@ set_tests_properties(io_cli_test PROPERTIES LABELS "unit")
 
 # Fuzz findings and seeds replayed as plain tests (the fuzzers themselves: scripts/fuzz.sh).
 tauview_test(io_fuzz_regress_test SOURCES io_fuzz_regress_test.cpp fuzz/fuzz_targets.cpp LABELS unit
-  LIBS ZLIB::ZLIB)
+  LIBS ZLIB::ZLIB tauview_settings)
 target_compile_definitions(io_fuzz_regress_test PRIVATE TAUVIEW_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 
 # ITK reads never touch the process's stderr (another thread's output during a read arrives).

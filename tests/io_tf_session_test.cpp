@@ -10,7 +10,7 @@
 #include <fstream>
 
 #include "io/paraview_tf.h"
-#include "io/session.h"
+#include "session.h"
 #include "io_test_util.h"
 #include "json.h"
 #include "volume.h"

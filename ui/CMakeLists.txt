@@ -20,7 +20,8 @@ add_library(tauview_viewer_model STATIC
   volume_loader.cpp
 )
 target_include_directories(tauview_viewer_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tauview_viewer_model PUBLIC tauview_io PRIVATE tauview_warnings)
+# tauview_settings (app/settings): the session the viewer loads and saves.
+target_link_libraries(tauview_viewer_model PUBLIC tauview_settings PRIVATE tauview_warnings)
 
 if(NOT TAUVIEW_BUILD_UI)
   return()

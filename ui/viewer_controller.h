@@ -24,7 +24,7 @@
 #include "arcball.h"
 #include "camera.h"
 #include "frame_log.h"
-#include "io/session.h"
+#include "session.h"
 #include "io/volume_io.h"
 #include "render.h"
 #include "render_settings.h"

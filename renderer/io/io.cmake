@@ -1,5 +1,5 @@
-# File formats. Own readers (raw, .dat, header probes, NRRD/MHA writer, ParaView presets,
-# sessions) need only zlib; headered formats go through ITK when it is found. All ITK code is in
+# File formats. Own readers (raw, .dat, header probes, NRRD/MHA writer, ParaView presets)
+# need only zlib; headered formats go through ITK when it is found. All ITK code is in
 # itk_reader.cpp, the only TU that includes ITK headers (compile time).
 add_library(tauview_io STATIC
   ${CMAKE_CURRENT_LIST_DIR}/image_io.cpp
@@ -9,7 +9,6 @@ add_library(tauview_io STATIC
   ${CMAKE_CURRENT_LIST_DIR}/itk_reader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/volume_writer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/paraview_tf.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/session.cpp
 )
 target_include_directories(tauview_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # PNG through libpng (libpng-dev).

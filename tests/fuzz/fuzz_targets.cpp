@@ -6,7 +6,7 @@
 #include "io/dat_reader.h"
 #include "io/header_probe.h"
 #include "io/paraview_tf.h"
-#include "io/session.h"
+#include "session.h"
 #include "io/volume_io.h"
 #include "json.h"
 #include "transfer_function.h"

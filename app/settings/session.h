@@ -13,11 +13,11 @@
 #include <optional>
 #include <string>
 
-#include "../camera.h"
-#include "../lighting.h"
-#include "../tables.h"
-#include "../transfer_function.h"
-#include "volume_io.h"
+#include "camera.h"
+#include "lighting.h"
+#include "tables.h"
+#include "transfer_function.h"
+#include "io/volume_io.h"
 
 namespace tauview {
 

@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../error.h"
-#include "../json.h"
-#include "paraview_tf.h"
+#include "error.h"
+#include "json.h"
+#include "io/paraview_tf.h"
 
 namespace tauview {
 
