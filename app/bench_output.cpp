@@ -58,6 +58,7 @@ Json to_json(const BenchResult& r) {
       o.set("specular_power", Json::number(r.shading.specular_power));
       o.set("light", Json::string(light_name(r.shading)));
       o.set("segment_lighting", Json::string(segment_lighting_name(r.shading.segments)));
+      o.set("gradient_opacity", Json::string(gradient_opacity_name(r.shading)));
       rows.push(std::move(o));
     }
     Json sj = Json::object();

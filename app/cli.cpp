@@ -311,6 +311,9 @@ void add_shading_options(Parser& p, Shading& s) {
            [&s](const std::string& v) { parse_light(v, s); });
   p.option("--segment-lighting", "MODE", "pre-integrated segments: interpolated (default) | constant",
            [&s](const std::string& v) { s.segments = parse_segment_lighting(v); });
+  p.option("--gradient-opacity", "LO,HI|off",
+           "scale opacity by the gradient magnitude: 0 at LO, 1 from HI (data units per world unit; default off)",
+           [&s](const std::string& v) { parse_gradient_opacity(v, s); });
   p.on_session([&s](const Session& ses) { s = ses.shading; });
 }
 

@@ -116,8 +116,8 @@ Camera read_camera(const CameraOptions& c, double radius);
 // --threads --isa --layout
 void add_engine_options(Parser& p, RenderOptions& o);
 
-// --shade --ambient --diffuse --specular --specular-power --light --segment-lighting (and the
-// session's lighting). Setting a coefficient or the light alone does not turn shading on.
+// --shade --ambient --diffuse --specular --specular-power --light --segment-lighting
+// --gradient-opacity (and the session's lighting). Setting a coefficient or the light alone does not turn shading on.
 void add_shading_options(Parser& p, Shading& s);
 
 // Loads the TF from the path (our JSON or a ParaView preset, see paraview_tf.h), or the volume's
