@@ -597,6 +597,8 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
   if (opts.lattice_stride < 1 || opts.lattice_x < 0 || opts.lattice_y < 0 || opts.lattice_x >= opts.lattice_stride ||
       opts.lattice_y >= opts.lattice_stride || opts.lattice_x >= opts.width || opts.lattice_y >= opts.height)
     throw Error("pixel lattice offsets must lie in [0, stride) and inside the image");
+  if (opts.lattice_row0 < 0 || opts.lattice_rows < 0 || opts.lattice_height() <= 0)
+    throw Error("pixel lattice band must start inside the image and have rows >= 0");
   const int out_w = opts.lattice_width(), out_h = opts.lattice_height();
 
   const PreparedVolume& pv = *scene.volume;
@@ -624,7 +626,8 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
   c.step = c.tables->step;
   make_ray_frame(c);
   c.out_w = out_w;
-  c.lat_s = opts.lattice_stride, c.lat_x = opts.lattice_x, c.lat_y = opts.lattice_y;
+  // A band's compact row 0 is the lattice's row lattice_row0.
+  c.lat_s = opts.lattice_stride, c.lat_x = opts.lattice_x, c.lat_y = opts.lattice_y + opts.lattice_stride * opts.lattice_row0;
   c.ert = opts.ert;
   c.threshold = opts.threshold_skip ? c.tables->threshold_coord : -1.0f;
   c.table_top = float(c.tables->size - 1);

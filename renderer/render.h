@@ -62,8 +62,15 @@ struct RenderOptions {
   // operations, so a lattice pixel is bit-identical to that pixel of the full render (progressive
   // refinement casts each ray once, ui/refinement.h). Stride 1 is the plain render.
   int lattice_stride = 1, lattice_x = 0, lattice_y = 0;
+  // A band of that compact image: its rows [lattice_row0, lattice_row0 + lattice_rows) only
+  // (lattice_rows = 0: to the bottom), into a frame of that many rows. Refinement renders the
+  // full-resolution pass as bands (stride 1): coherent rays, unlike a fine lattice's.
+  int lattice_row0 = 0, lattice_rows = 0;
   int lattice_width() const { return (width - lattice_x + lattice_stride - 1) / lattice_stride; }
-  int lattice_height() const { return (height - lattice_y + lattice_stride - 1) / lattice_stride; }
+  int lattice_height() const {
+    const int rest = (height - lattice_y + lattice_stride - 1) / lattice_stride - lattice_row0;
+    return lattice_rows > 0 && lattice_rows < rest ? lattice_rows : rest;
+  }
   // One piece of a larger volume (distributed rendering, docs/paraview.md); boxes in world units
   // of this render (the piece's own box centred on the origin). Samples sit at t_enter + k d from
   // the ray's entry into `whole` (every piece of a ray samples the same positions), and this

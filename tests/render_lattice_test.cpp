@@ -5,7 +5,9 @@
 // ESS screen coverage then works in compact blocks), both layouts, perspective and ortho.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <tuple>
 #include <string>
 
 #include "error.h"
@@ -64,6 +66,22 @@ TEST_P(Lattice, PixelsAreTheFullRendersToTheBit) {
               EXPECT_EQ(mismatches(full, lat, stride, ox, oy), 0);
               ++views;
             }
+        // Bands (refinement's full-resolution pass, and a band of a lattice): rows of the
+        // full render, at a start and length that are not multiples of the tile size.
+        for (auto [stride, ox, oy, row0, rows] : {std::tuple{1, 0, 0, 0, 13}, {1, 0, 0, 13, 21}, {1, 0, 0, 34, 0},
+                                                  {1, 0, 0, 40, 100}, {2, 1, 1, 5, 7}}) {
+          RenderOptions bo = opts;
+          bo.lattice_stride = stride, bo.lattice_x = ox, bo.lattice_y = oy;
+          bo.lattice_row0 = row0, bo.lattice_rows = rows;
+          Frame band;
+          r.render(scene, cam, bo, band);
+          SCOPED_TRACE(std::string(ortho ? "ortho" : "persp") + (ess ? " ess " : " no-ess ") + layout_name(layout) +
+                       " band from " + std::to_string(row0) + " stride " + std::to_string(stride));
+          const int all = (47 - oy + stride - 1) / stride - row0;
+          ASSERT_EQ(band.width, (61 - ox + stride - 1) / stride);
+          ASSERT_EQ(band.height, rows > 0 ? std::min(rows, all) : all);
+          EXPECT_EQ(mismatches(full, band, stride, ox, oy + stride * row0), 0);
+        }
         double alpha = 0;
         for (size_t i = 3; i < full.rgba.size(); i += 4) alpha += full.rgba[i];
         EXPECT_GT(alpha, 1.0) << "the view shows something";
@@ -86,6 +104,10 @@ TEST(LatticeReference, GroundTruthKernelFollowsTheLattice) {
   opts.lattice_stride = 2, opts.lattice_x = 1, opts.lattice_y = 0;
   r.render(scene, cam, opts, lat);
   EXPECT_EQ(mismatches(full, lat, 2, 1, 0), 0);
+  opts.lattice_stride = 1, opts.lattice_x = 0, opts.lattice_row0 = 4, opts.lattice_rows = 5;
+  r.render(scene, cam, opts, lat);
+  ASSERT_EQ(lat.height, 5);
+  EXPECT_EQ(mismatches(full, lat, 1, 0, 4), 0);
 }
 
 TEST(LatticeShading, ShadedPixelsFollowTheLattice) {
@@ -102,6 +124,9 @@ TEST(LatticeShading, ShadedPixelsFollowTheLattice) {
     opts.lattice_stride = 3, opts.lattice_x = 2, opts.lattice_y = 1;
     r.render(scene, cam, opts, lat);
     EXPECT_EQ(mismatches(full, lat, 3, 2, 1), 0) << method_name(m);
+    opts.lattice_stride = 1, opts.lattice_x = 0, opts.lattice_y = 0, opts.lattice_row0 = 6, opts.lattice_rows = 4;
+    r.render(scene, cam, opts, lat);
+    EXPECT_EQ(mismatches(full, lat, 1, 0, 6), 0) << method_name(m) << " band";
   }
 }
 
@@ -117,6 +142,11 @@ TEST(LatticeOptions, BadOffsetsAreRejected) {
     opts.lattice_stride = s, opts.lattice_x = x, opts.lattice_y = y;
     if (s == 4) opts.width = opts.height = 3;  // offset 3 lies outside a 3 x 3 image
     EXPECT_THROW(r.render(scene, cam, opts, f), Error) << s << " " << x << " " << y;
+  }
+  opts.width = opts.height = 16, opts.lattice_stride = 2, opts.lattice_x = opts.lattice_y = 0;
+  for (auto [row0, rows] : {std::pair{8, 0}, {-1, 2}, {0, -1}}) {  // 8 rows at stride 2: row 8 is outside
+    opts.lattice_row0 = row0, opts.lattice_rows = rows;
+    EXPECT_THROW(r.render(scene, cam, opts, f), Error) << "band " << row0 << " " << rows;
   }
 }
 
