@@ -39,7 +39,7 @@ tauview_test(cli_progress_test SOURCES cli_progress_test.cpp LABELS unit LIBS ta
 
 # The command line, run as a user would.
 add_test(NAME cli_test COMMAND ${CMAKE_COMMAND}
-  -DTAUVIEW=$<TARGET_FILE:tauview> -DSHARED=${PROJECT_SOURCE_DIR}/../shared
+  -DTAUVIEW=$<TARGET_FILE:tauview>
   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_out -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 set_tests_properties(cli_test PROPERTIES LABELS "unit")
 

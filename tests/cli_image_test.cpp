@@ -3,6 +3,7 @@
 // the shared neghip volume when ../shared has it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "io/image_io.h"
+#include "io/volume_io.h"
 #include "test_util.h"
 
 namespace tauview {
@@ -102,8 +104,8 @@ TEST(CliImage, Uint16NameGivesDimsAndType) {
 
 // The first thing a new user tries, on the shared data set.
 TEST(CliImage, SharedNeghipRendersWithoutDims) {
-  const std::string vol = std::string(TAUVIEW_SHARED_DIR) + "/data/neghip_64x64x64_uint8.raw";
-  if (!std::filesystem::exists(vol)) GTEST_SKIP() << "../shared/data/neghip_64x64x64_uint8.raw is absent";
+  std::string vol;
+  if (!test::shared_file("data/neghip_64x64x64_uint8.raw", vol)) GTEST_SKIP() << vol << " is absent";
   const std::string img = out_dir() + "/neghip.png";
   RunResult r = run_tauview("render " + vol + " --size 64 -o " + img);
   ASSERT_EQ(r.status, 0) << r.out;
@@ -113,6 +115,44 @@ TEST(CliImage, SharedNeghipRendersWithoutDims) {
   for (uint8_t v : png.pixels) lit += v > 0;
   EXPECT_GT(lit, 100) << "an empty image";
   EXPECT_EQ(png.pixels[0], 0) << "the corner is background";
+  // `info` reads the dims from the name too.
+  r = run_tauview("info " + vol);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("dims      64 x 64 x 64"), std::string::npos) << r.out;
+}
+
+// The paper's Table 1 scene through the command line (explicit dims, type, TF, threshold, step
+// and camera) is the library's render of the same scene: the PFM holds the float RGB over black,
+// compared to 1e-6 (the same kernels on the same ISA; the bound only leaves room for the PFM's
+// float round trip, which is exact).
+TEST(CliImage, SharedTable1SceneIsTheLibrarysRender) {
+  std::string vol, tf_path;
+  if (!test::shared_file("data/neghip_64x64x64_uint8.raw", vol)) GTEST_SKIP() << vol << " is absent";
+  if (!test::shared_file("tf/table1.json", tf_path)) GTEST_SKIP() << tf_path << " is absent";
+  const std::string img = out_dir() + "/neghip_table1.pfm";
+  RunResult r = run_tauview("render " + vol + " --dims 64,64,64 --type uint8 --tf " + tf_path +
+                            " --method preint --threshold 32 --step 0.9 --elevation 20 --size 48x40 -o " + img);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const ImageF got = read_pfm(img);
+  RawOptions ro;
+  ro.dims = std::array<int64_t, 3>{64, 64, 64};
+  const auto pv = test::prepare(load_volume(vol, ro));
+  Scene s = make_scene(pv, load_tf(tf_path), Method::preint, 0.9, 32.0);
+  OrbitParams p;
+  p.elevation_deg = 20;
+  RenderOptions o;
+  o.method = Method::preint;
+  o.width = 48, o.height = 40;
+  const ImageF want = composite(test::render(s, orbit_camera(p, pv->volume().bounding_radius()), o), {0, 0, 0});
+  ASSERT_EQ(got.width, want.width);
+  ASSERT_EQ(got.height, want.height);
+  double worst = 0, sum = 0;
+  for (size_t i = 0; i < want.rgb.size(); ++i) {
+    worst = std::max(worst, double(std::abs(got.rgb[i] - want.rgb[i])));
+    sum += want.rgb[i];
+  }
+  EXPECT_LE(worst, 1e-6);
+  EXPECT_GT(sum, 50.0) << "the scene renders (nearly) empty";
 }
 
 }  // namespace

@@ -1,30 +1,11 @@
 # The command line as a user runs it: good commands succeed and write their files; every bad
 # input exits non-zero with exactly one line on stderr that starts with "tauview: ".
-# Run by ctest: cmake -DTAUVIEW=... -DSHARED=... -DOUT=... -P cli_test.cmake
+# Run by ctest: cmake -DTAUVIEW=... -DOUT=... -P cli_test.cmake
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 set(failures 0)
 
-function(expect_ok name)
-  execute_process(COMMAND ${TAUVIEW} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 120)
-  if(NOT rc EQUAL 0)
-    message(SEND_ERROR "${name}: expected success, got ${rc}: ${err}")
-  endif()
-  set(last_out "${out}" PARENT_SCOPE)
-endfunction()
-
-function(expect_fail name fragment)
-  execute_process(COMMAND ${TAUVIEW} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
-  string(REGEX MATCHALL "\n" newlines "${err}")
-  list(LENGTH newlines lines)
-  if(rc EQUAL 0 OR NOT rc MATCHES "^[0-9]+$")
-    message(SEND_ERROR "${name}: expected a non-zero exit, got '${rc}' (stderr: ${err})")
-  elseif(NOT lines EQUAL 1 OR NOT err MATCHES "^tauview: ")
-    message(SEND_ERROR "${name}: expected one line 'tauview: ...' on stderr, got: ${err}")
-  elseif(NOT err MATCHES "${fragment}")
-    message(SEND_ERROR "${name}: stderr does not mention '${fragment}': ${err}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/cli_common.cmake)
 
 # [SECTION] Good commands
 expect_ok(render_png render builtin:marschner-lobb -o ${OUT}/ml.png --size 64x48 --stats)
@@ -62,18 +43,7 @@ expect_ok(render_repeat render builtin:ramp --size 8 --method best --method=stan
 if(NOT last_out MATCHES "method standard, .*8x8")
   message(SEND_ERROR "render_repeat printed: ${last_out}")
 endif()
-if(EXISTS ${SHARED}/data/neghip_64x64x64_uint8.raw)
-  expect_ok(render_neghip render ${SHARED}/data/neghip_64x64x64_uint8.raw --dims 64,64,64 --type uint8
-            --tf ${SHARED}/tf/table1.json --threshold 32 --step 0.9 --elevation 20 -o ${OUT}/neghip.png)
-  # The dims and type from the file name, as the viewer reads them.
-  expect_ok(render_neghip_by_name render ${SHARED}/data/neghip_64x64x64_uint8.raw -o ${OUT}/a.png)
-  expect_ok(info_neghip_by_name info ${SHARED}/data/neghip_64x64x64_uint8.raw)
-  if(NOT last_out MATCHES "dims +64 x 64 x 64")
-    message(SEND_ERROR "info by name printed: ${last_out}")
-  endif()
-else()
-  message(STATUS "SKIPPED render_neghip*: ${SHARED}/data/neghip_64x64x64_uint8.raw is absent")
-endif()
+# The shared neghip through the command line: cli_image_test (its pixels against the library's).
 # A raw file written here whose name gives dims and type (cli_image_test checks its pixels).
 file(WRITE ${OUT}/cube_2x2x2_uint8.raw "01234567")
 expect_ok(render_by_name render ${OUT}/cube_2x2x2_uint8.raw --size 8 -o ${OUT}/cube.png)
