@@ -22,6 +22,7 @@
 #include "io/volume_writer.h"
 #include "io_test_util.h"
 #include "render.h"
+#include "test_util.h"
 
 namespace tauview {
 namespace {
@@ -416,8 +417,8 @@ TEST(Dat, MalformedDescriptorsAreErrors) {
 }
 
 TEST(Dat, SharedCtHeadThroughADescriptorAndBackThroughNrrd) {
-  std::string raw = std::string(TAUVIEW_SHARED_DIR) + "/data/ct_head_256x256x113_uint16.raw.gz";
-  if (!fs::exists(raw)) GTEST_SKIP() << "no ../shared/data";
+  std::string raw;
+  if (!test::shared_file("data/ct_head_256x256x113_uint16.raw.gz", raw)) GTEST_SKIP() << raw << " is absent";
   TempDir d;
   std::string p = d.file("ct.dat", "ObjectFileName: " + raw + "\nResolution: 256 256 113\nSliceThickness: 1 1 2\nFormat: USHORT\n");
   Volume v = load(p);

@@ -174,7 +174,7 @@ TEST(Threshold, SkippingBySmaxGivesExactlyTheImageOfTheZeroedTf) {
 
 TEST(Threshold, ChangesNothingWhenTheTfIsAlreadyZeroBelowIt) {
   std::string path;
-  if (!test::shared_file("tf/table1.json", path)) GTEST_SKIP() << "no ../shared/tf";
+  if (!test::shared_file("tf/table1.json", path)) GTEST_SKIP() << path << " is absent";
   TransferFunction tf = load_tf(path);  // zero below 52
   auto pv = prepare(make_builtin("marschner-lobb"));
   for (Method m : kTableMethods) {

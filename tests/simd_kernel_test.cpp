@@ -137,6 +137,17 @@ double max_diff(const Frame& a, const Frame& b) {
 [[maybe_unused]] double tolerance(Method) { return 1e-6; }
 
 #ifndef TAUVIEW_SIMD_THREADS_ONLY
+// The cases include the paper's Table 1 volume when ../shared has it; this test says so in the
+// ctest output (skipped, with the path) when it does not, instead of the list shrinking silently.
+TEST(SimdKernelCases, IncludeTheSharedNeghip) {
+  std::string path;
+  if (!test::shared_file("data/neghip_64x64x64_uint8.raw", path))
+    GTEST_SKIP() << path << " is absent: the SIMD cases run on the built-in volumes only";
+  bool found = false;
+  for (const Case& k : cases()) found = found || k.name == "neghip";
+  EXPECT_TRUE(found);
+}
+
 class SimdKernel : public ::testing::TestWithParam<std::tuple<Isa, Method>> {
  protected:
   void SetUp() override {

@@ -39,7 +39,7 @@ TEST(TransferFunction, InterpolatesTauLinearlyAndIsConstantBeyondTheEnds) {
 
 TEST(TransferFunction, ReadsTheSharedBenchmarkFiles) {
   std::string path;
-  if (!test::shared_file("tf/table1.json", path)) GTEST_SKIP() << "no ../shared/tf";
+  if (!test::shared_file("tf/table1.json", path)) GTEST_SKIP() << path << " is absent";
   TransferFunction tf = load_tf(path);
   EXPECT_EQ(tf.opacity.size(), 8u);
   EXPECT_EQ(tf.color.size(), 5u);

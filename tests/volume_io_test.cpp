@@ -178,7 +178,7 @@ TEST(Builtins, MarschnerLobbMatchesItsFormula) {
 
 TEST(SharedData, NeghipReads) {
   std::string p;
-  if (!test::shared_file("data/neghip_64x64x64_uint8.raw", p)) GTEST_SKIP() << "no ../shared/data";
+  if (!test::shared_file("data/neghip_64x64x64_uint8.raw", p)) GTEST_SKIP() << p << " is absent";
   Volume v = read_raw(p, raw(64, 64, 64));
   ValueRange r = value_range(v);
   EXPECT_EQ(r.min, 0);
