@@ -105,6 +105,80 @@ TEST(BenchJson, PrintsOneObjectWithEveryKey) {
   EXPECT_NEAR(nominal_by_step[0.45] / nominal_by_step[0.9], 2.0, 0.01);
 }
 
+// The JSON's numbers are the measurements of the scene it names, not merely numbers: every row's
+// samples, nominal samples and RMSE are recomputed here from the bench's documented set-up
+// (docs/bench.md: the volume's default TF for a --volume, threshold 32, ERT 0.004, 256-entry
+// tables, views at azimuth 360 k / views and elevation 20, fov 30; ground truth `reference` at
+// sub-step 1/16; RMSE over the RGB of all views over black) with the library's renderer. Exact
+// for the counts; the RMSE to 1e-9 (the same kernels on the same ISA give the same pixels; the
+// JSON prints 17 digits).
+TEST(BenchJson, RowsAreTheMeasuresOfTheirScene) {
+  RunResult r = run_tauview(
+      "bench --json --quiet --volume builtin:marschner-lobb --size 24x20 --views 2 --reps 1 --no-sweep --threads 1",
+      false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const Json j = Json::parse(r.out, "bench stdout");
+  const Json& rows = *j.find("rows");
+  ASSERT_EQ(rows.items().size(), 40u);  // 5 methods x 2 d x ESS on/off x 2 layouts
+
+  const auto pv = test::prepare(make_builtin("marschner-lobb"));
+  const TransferFunction tf = default_tf(pv->volume());
+  const int w = 24, h = 20;
+  std::vector<Camera> cams;
+  for (int k = 0; k < 2; ++k) {
+    OrbitParams p;
+    p.azimuth_deg = 360.0 * k / 2, p.elevation_deg = 20;
+    cams.push_back(orbit_camera(p, pv->volume().bounding_radius()));
+  }
+  Renderer renderer(1);
+  std::vector<ImageF> refs;
+  {
+    Scene s = make_scene(pv, tf, Method::preint, 0.45, 32.0);
+    RenderOptions o;
+    o.method = Method::reference;
+    o.width = w, o.height = h;
+    o.reference_step = 1.0 / 16;
+    o.threads = 1;
+    for (const Camera& cam : cams) {
+      Frame f;
+      renderer.render(s, cam, o, f);
+      refs.push_back(composite(f, {0, 0, 0}));
+    }
+  }
+  for (const Json& row : rows.items()) {
+    const Method m = parse_method(row.find("method")->as_string());
+    const double d = row.find("step")->as_number();
+    SCOPED_TRACE(row.dump());
+    Scene s = make_scene(pv, tf, m, d, 32.0);
+    RenderOptions o;
+    o.method = m;
+    o.width = w, o.height = h;
+    o.ert = 0.004f;
+    o.ess = row.find("ess")->as_bool();
+    o.layout = row.find("layout")->as_string() == "plain" ? Layout::plain : Layout::redundant;
+    o.isa = parse_isa(row.find("isa")->as_string());
+    o.threads = 1;
+    double samples = 0, nominal = 0, sq = 0;
+    size_t count = 0;
+    for (size_t k = 0; k < cams.size(); ++k) {
+      Frame f;
+      RenderStats st = renderer.render(s, cams[k], o, f);
+      samples += double(st.samples) / 2, nominal += st.nominal_samples / 2;
+      ImageF img = composite(f, {0, 0, 0});
+      for (size_t i = 0; i < img.rgb.size(); ++i) {
+        const double e = double(img.rgb[i]) - double(refs[k].rgb[i]);
+        sq += e * e;
+      }
+      count += img.rgb.size();
+    }
+    const double rmse = std::sqrt(sq / double(count));
+    EXPECT_EQ(row.find("samples")->as_number(), samples);
+    EXPECT_EQ(row.find("nominal_samples")->as_number(), nominal);
+    EXPECT_NEAR(row.find("rmse")->as_number(), rmse, 1e-9);
+    EXPECT_GT(rmse, 1e-4);  // not vacuous: the methods differ from the ground truth
+  }
+}
+
 TEST(BenchMetrics, RmseAndPsnrKnownValues) {
   ImageF a, b;
   a.width = b.width = 4, a.height = b.height = 3;
