@@ -79,9 +79,6 @@ struct KernelContext {
   int coverage_parts = 1;
   size_t coverage_stride = 0;
   bool coverage_walk = true;
-  // SIMD kernels: persistent lanes over each tile's queue of rays (kernel_refill-inl.h) rather
-  // than one packet at a time. The same image either way; a switch only while it is measured.
-  bool lane_refill = true;
   // The pixel lattice (RenderOptions): tiles, packets and `out` are in compact pixels (out_w
   // wide); compact pixel (x, y) is camera pixel (lat_x + lat_s x, lat_y + lat_s y) of the
   // opts.width x opts.height image. The ESS coverage blocks are compact blocks too.
@@ -104,7 +101,6 @@ struct Coverage {
 };
 
 inline constexpr int kCoverageBlock = 4;  // pixels; every SIMD packet lies inside one block
-inline constexpr int kTileSize = 16;
 
 // The coverage of c (c.ess, camera, image size) into cov (render.h), in `parts` pieces that
 // threads compute side by side: ess_coverage_plan() picks the macrocell level and sizes cov

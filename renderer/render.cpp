@@ -7,7 +7,6 @@
 #include "render.h"
 
 #include <chrono>
-#include <cstdlib>
 #include <functional>
 #include <cmath>
 #include <limits>
@@ -436,6 +435,7 @@ void tile_reference(const KernelContext& c, const Tile& tile, float* out, TileSt
 // [SECTION] Frame driver
 
 namespace {
+constexpr int kTileSize = 16;
 constexpr size_t kCoverageCells = 8192;
 static_assert(kTileSize % kCoverageBlock == 0, "coverage blocks tile the tiles");
 }  // namespace
@@ -630,10 +630,6 @@ RenderStats Renderer::render(const Scene& scene, const Camera& camera, const Ren
   c.table_top = float(c.tables->size - 1);
   c.coord_scale = c.tables->coord_scale;
   c.coord_offset = c.tables->coord_offset;
-  {
-    const char* e = std::getenv("TAUVIEW_LANE_REFILL");  // bench-only switch while measured
-    c.lane_refill = !(e && e[0] == '0');
-  }
   setup_shading(c);
 
   RenderStats stats;

@@ -14,8 +14,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -209,28 +207,6 @@ TEST_P(SimdKernel, EssOnOffIdentical) {
       Rendered off = render(r, scene, k, method_, isa_, false, layout);
       EXPECT_EQ(max_diff(on.frame, off.frame), 0.0);
     }
-  }
-}
-
-// Lane refill (persistent lanes over a tile's ray queue) moves a ray to another lane and
-// iteration, never its arithmetic: the image is the packet loop's to the bit, with the same
-// samples, ESS on and off, both layouts (TAUVIEW_LANE_REFILL=0 selects the packet loop).
-TEST_P(SimdKernel, LaneRefillIdenticalToPacketLoop) {
-  Renderer r(1);
-  for (const Case& k : cases()) {
-    Scene scene = make_scene(k.volume, parse_tf(k.tf, "tf"), method_, k.step, k.threshold);
-    for (bool ess : {false, true})
-      for (Layout layout : {Layout::plain, Layout::redundant}) {
-        SCOPED_TRACE(k.name + (ess ? " ess " : " no-ess ") + layout_name(layout));
-        setenv("TAUVIEW_LANE_REFILL", "0", 1);
-        Rendered packets = render(r, scene, k, method_, isa_, ess, layout);
-        setenv("TAUVIEW_LANE_REFILL", "1", 1);
-        Rendered lanes = render(r, scene, k, method_, isa_, ess, layout);
-        unsetenv("TAUVIEW_LANE_REFILL");
-        ASSERT_EQ(packets.frame.rgba.size(), lanes.frame.rgba.size());
-        EXPECT_EQ(std::memcmp(packets.frame.rgba.data(), lanes.frame.rgba.data(), lanes.frame.rgba.size() * sizeof(float)), 0);
-        EXPECT_EQ(packets.stats.samples, lanes.stats.samples);
-      }
   }
 }
 

@@ -653,20 +653,12 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
   stats.nominal += nominal;
 }
 
-#include "kernel_refill-inl.h"
-
-template <Method Mth, Store S>
-void run_tile_any(const KernelContext& c, const KernelTables& kt, const Tile& t, float* out, TileStats& st) {
-  if (c.lane_refill && (t.x1 - t.x0) * (t.y1 - t.y0) <= kQueueMax) run_tile_refill<Mth, S>(c, kt, t, out, st);
-  else run_tile<Mth, S>(c, kt, t, out, st);
-}
-
 template <Method Mth>
 void run_tile_store(const KernelContext& c, const KernelTables& kt, const Tile& t, float* out, TileStats& st) {
-  if (c.red8) run_tile_any<Mth, Store::red8>(c, kt, t, out, st);
-  else if (c.red16) run_tile_any<Mth, Store::red16>(c, kt, t, out, st);
-  else if (c.data8) run_tile_any<Mth, Store::plain8>(c, kt, t, out, st);
-  else run_tile_any<Mth, Store::plain16>(c, kt, t, out, st);
+  if (c.red8) run_tile<Mth, Store::red8>(c, kt, t, out, st);
+  else if (c.red16) run_tile<Mth, Store::red16>(c, kt, t, out, st);
+  else if (c.data8) run_tile<Mth, Store::plain8>(c, kt, t, out, st);
+  else run_tile<Mth, Store::plain16>(c, kt, t, out, st);
 }
 
 #include "kernel_shaded-inl.h"
