@@ -67,25 +67,47 @@ Isa best_isa() {
 
 // [SECTION] Scene set-up
 
-Scene make_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf, Method method,
-                 double step, std::optional<double> threshold, std::optional<DataWindow> window,
-                 int table_size, bool shade) {
-  Scene s;
+BakeParams bake_params(Method method, double step, std::optional<double> threshold, DataWindow window,
+                       int table_size, bool shade) {
   BakeParams p;
   p.size = table_size;
   p.step = step;
   p.threshold = threshold;
-  p.window = window ? *window : default_window(volume->volume());
+  p.window = window;
   p.full_table = method == Method::preint_full;
   p.moments = shade;
   p.full_back_table = shade && method == Method::preint_full;  // its lit 2D companion
+  return p;
+}
+
+Scene bake_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf, const BakeParams& p,
+                 std::shared_ptr<const EmptySpaceMap> ess, SceneBuildTimes* times) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
   auto tables = std::make_shared<BakedTables>(bake_for(tf, p, volume->volume()));
-  s.ess = std::make_shared<EmptySpaceMap>(classify_macrocells(*volume, *tables));
+  const auto t1 = clock::now();
+  const bool classify = !ess;
+  if (classify) ess = std::make_shared<EmptySpaceMap>(classify_macrocells(*volume, *tables));
+  const auto t2 = clock::now();
+  if (times) {
+    times->bake_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    times->ess_us = classify ? std::chrono::duration<double, std::micro>(t2 - t1).count() : 0;
+  }
+  Scene s;
+  s.ess = std::move(ess);
   s.tables = std::move(tables);
   s.volume = std::move(volume);
   s.tf = tf;
-  s.threshold = threshold;
+  s.threshold = p.threshold;
+  s.bake = p;
   return s;
+}
+
+Scene make_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf, Method method,
+                 double step, std::optional<double> threshold, std::optional<DataWindow> window,
+                 int table_size, bool shade) {
+  const DataWindow w = window ? *window : default_window(volume->volume());
+  return bake_scene(std::move(volume), tf, bake_params(method, step, threshold, w, table_size, shade));
 }
 
 // [SECTION] Ray set-up and empty-space spans

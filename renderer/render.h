@@ -34,10 +34,31 @@ struct Scene {
   // The continuous TF, read by `reference` (which does not use the tables) and threshold.
   TransferFunction tf;
   std::optional<double> threshold;
+  // What `tables` were baked from (bake_scene): a copy at another sample distance changes only
+  // bake.step.
+  BakeParams bake;
 };
 
-// Bakes tables (and the ESS map) for a method: preint-full gets its 2D table, shading (shade)
-// the first-moment table.
+// The tables a method needs, derived in this one place: preint-full gets its 2D table, shading
+// (shade) the first-moment table and, for preint-full, the back-weighted 2D table.
+BakeParams bake_params(Method method, double step, std::optional<double> threshold, DataWindow window,
+                       int table_size = 256, bool shade = false);
+
+// How long bake_scene's two steps took (the viewer shows them).
+struct SceneBuildTimes {
+  double bake_us = 0;  // bake_for: summed, point, colour-tau (and the 2D tables, the moments)
+  double ess_us = 0;   // classify_macrocells (0 when `ess` was passed in)
+};
+
+// The one bake + classify: every scene (render, bench, viewer, the render loop's coarse step)
+// is built here. Bakes `p`'s tables for the volume and classifies its macrocells against them,
+// unless `ess` is given: the ESS map depends only on which values are visible, not on the
+// sample distance, so a copy of a scene at another step reuses its map. Throws Error for
+// parameters bake() rejects.
+Scene bake_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf, const BakeParams& p,
+                 std::shared_ptr<const EmptySpaceMap> ess = nullptr, SceneBuildTimes* times = nullptr);
+
+// bake_scene(bake_params(...)), with the volume's default window when none is given.
 Scene make_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf,
                  Method method, double step, std::optional<double> threshold,
                  std::optional<DataWindow> window = std::nullopt, int table_size = 256, bool shade = false);

@@ -220,6 +220,44 @@ TEST(EmptySpaceSkipping, OnAndOffGiveIdenticalImages) {
   EXPECT_GT(empty_cells, 1000u) << "the test needs empty macrocells to skip";
 }
 
+// bake_scene is the one bake + classify (make_scene, the viewer's scene builder and the render
+// loop's coarse copy): its tables follow the method and shading, it records what it baked, and a
+// copy at a longer step that reuses the ESS map renders exactly what a fresh bake at that step does.
+TEST(BakeScene, TablesFollowTheMethodAndACoarseCopyReusingTheEssMapIsExact) {
+  const auto pv = test::spheres();
+  const DataWindow w = default_window(pv->volume());
+  for (bool shade : {false, true})
+    for (Method m : {Method::preint, Method::preint_full, Method::standard}) {
+      const BakeParams p = bake_params(m, 0.5, 120.0, w, 256, shade);
+      EXPECT_EQ(p.full_table, m == Method::preint_full);
+      EXPECT_EQ(p.moments, shade);
+      EXPECT_EQ(p.full_back_table, shade && m == Method::preint_full);
+      SceneBuildTimes times;
+      const Scene s = bake_scene(pv, default_tf(pv->volume()), p, nullptr, &times);
+      EXPECT_EQ(s.tables->full.empty(), m != Method::preint_full);
+      EXPECT_EQ(s.tables->moment.empty(), !shade);
+      EXPECT_EQ(s.tables->full_back.empty(), !(shade && m == Method::preint_full));
+      EXPECT_EQ(s.threshold, std::optional<double>(120.0));
+      EXPECT_EQ(s.bake.step, 0.5);
+      EXPECT_GT(times.bake_us, 0);
+      EXPECT_GT(times.ess_us, 0);
+
+      BakeParams coarse = s.bake;
+      coarse.step *= 2.5;
+      SceneBuildTimes reuse_times;
+      const Scene c = bake_scene(s.volume, s.tf, coarse, s.ess, &reuse_times);
+      EXPECT_EQ(c.ess, s.ess);
+      EXPECT_EQ(reuse_times.ess_us, 0);
+      const Scene fresh = make_scene(pv, default_tf(pv->volume()), m, 1.25, 120.0, w, 256, shade);
+      RenderOptions o = opts(m, 40, 36);
+      o.shading.on = shade;
+      const Camera cam = oblique(pv->volume().bounding_radius());
+      const Frame a = test::render(c, cam, o), b = test::render(fresh, cam, o);
+      EXPECT_TRUE(identical(a, b)) << method_name(m) << " shade " << shade << " max diff " << compare(a, b).max;
+      EXPECT_FALSE(identical(a, test::render(s, cam, o))) << "the step must change the image";
+    }
+}
+
 TEST(EmptySpaceSkipping, TakesFewerSamples) {
   Scene s = scene_for("nested-spheres", Method::preint, 0.5, 120.0);
   RenderOptions o = opts(Method::preint, 48, 48);

@@ -189,18 +189,11 @@ struct RenderLoop::Worker {
     if (factor <= 1) return s;
     if (coarse && coarse_source == s && coarse_factor == factor) return coarse;
     // The tables of a longer segment (pre-integration folds d into them: the opacity
-    // correction); the ESS map only depends on which values are visible, not on d.
-    BakeParams p;
-    p.size = s->tables->size;
-    p.step = double(s->tables->step) * factor;
-    p.threshold = s->threshold;
-    p.window = s->tables->window;
-    p.full_table = !s->tables->full.empty();
-    // A shaded scene's coarse copy is shaded too: render() needs the same tables.
-    p.moments = !s->tables->moment.empty();
-    p.full_back_table = !s->tables->full_back.empty();
-    auto c = std::make_shared<Scene>(*s);
-    c->tables = std::make_shared<BakedTables>(bake_for(s->tf, p, s->volume->volume()));
+    // correction), with the same ESS map (it depends only on which values are visible) and,
+    // for a shaded scene, the same lighting tables (render() needs them).
+    BakeParams p = s->bake;
+    p.step *= factor;
+    auto c = std::make_shared<Scene>(bake_scene(s->volume, s->tf, p, s->ess));
     coarse_source = s, coarse = std::move(c), coarse_factor = factor;
     return coarse;
   }

@@ -1,5 +1,6 @@
 // Builds the immutable Scene snapshot the render thread reads, timing the two rebuilds every TF,
-// threshold or sample-distance change costs: the table bake and the ESS classification.
+// threshold or sample-distance change costs: the table bake and the ESS classification (both in
+// the renderer's bake_scene, the one bake + classify).
 #pragma once
 
 #include <memory>
