@@ -134,6 +134,9 @@ ViewState make_view(const InteractiveConfig& c, const Prepared& p, std::shared_p
   v.options.threads = c.threads;
   v.options.isa = c.isa;
   v.options.layout = p.layout;
+  // As the viewer sends it (ViewerController::make_view): the scene's method, no nominal count.
+  v.options.method = p.params.method;
+  v.options.nominal = false;
   v.view_w = c.size[0], v.view_h = c.size[1];
   v.tag = tag;
   return v;

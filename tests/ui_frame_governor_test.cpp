@@ -11,13 +11,16 @@ using namespace tauview::ui;
 
 namespace {
 
-// A frame of w x h pixels at step factor f costs fixed + per_px * w * h / f.
+// A frame of w x h pixels at step factor f costs fixed + per_px * w * h * (share + (1 - share)
+// / f): `share` of a pixel's cost does not shrink with the step, as in the real renderer (ray
+// set-up and the ESS walk: 0.37 measured on bonsai, frame_governor.h).
 struct FakeRenderer {
   double fixed_ms, per_px_ms;
+  double step_free = kStepFreeShare;
   double ms(const GovernorChoice& c, int full_w, int full_h) const {
     int w, h;
     FrameGovernor::scaled_size(full_w, full_h, c.scale, w, h);
-    return fixed_ms + per_px_ms * double(w) * double(h) / c.step_factor;
+    return fixed_ms + per_px_ms * double(w) * double(h) * (step_free + (1 - step_free) / c.step_factor);
   }
 };
 
@@ -94,9 +97,9 @@ TEST(FrameGovernor, StartsFromTheScaleTheLastInteractionEndedWith) {
 }
 
 TEST(FrameGovernor, StepGrowsOnlyAtTheFloor) {
-  // Expensive enough that even the floor misses the budget (1 s for the full image, 90 ms at
+  // Expensive enough that even the floor misses the budget (500 ms for the full image, 45 ms at
   // scale 0.3), not so much that 4x the step misses it too.
-  const FakeRenderer r{1, 1000.0 / (875 * 756)};
+  const FakeRenderer r{1, 500.0 / (875 * 756)};
   FrameGovernor g;
   g.begin_interaction(875, 756);
   std::vector<GovernorChoice> cs;
@@ -108,7 +111,7 @@ TEST(FrameGovernor, StepGrowsOnlyAtTheFloor) {
   }
   EXPECT_EQ(cs.back().scale, g.settings().scale_floor);
   EXPECT_GT(cs.back().step_factor, 1);
-  EXPECT_LE(t.back(), 1.05 * g.settings().budget_ms());
+  EXPECT_LE(t.back(), g.settings().budget_ms());
   // Cheap: full scale, never a larger step.
   FrameGovernor cheap;
   cheap.begin_interaction(875, 756);
@@ -137,5 +140,23 @@ TEST(FrameGovernor, TargetFpsAndOffSwitch) {
   for (const GovernorChoice& c : cs) {
     EXPECT_EQ(c.scale, 1);
     EXPECT_EQ(c.step_factor, 1);
+  }
+}
+
+TEST(FrameGovernor, FramesAtTheFloorSettleWhateverTheStepSaves) {
+  // At the floor the step does the rest; the step-free share of the real renderer is not known
+  // exactly (0.37 measured on bonsai, the model assumes 0.4): from none to 0.6, the frames
+  // settle within 15% of the budget by the eighth frame (the fit learns the mismatch). (With work = pixels / step, the model of before, a share of
+  // 0.4 left every floor frame 1.5-2x over its budget: issue 10's 130 ms frames.)
+  for (double share : {0.0, 0.25, 0.4, 0.6}) {
+    const FakeRenderer r{1, 400.0 / (875 * 756), share};
+    FrameGovernor g;
+    g.begin_interaction(875, 756);
+    std::vector<GovernorChoice> cs;
+    const std::vector<double> t = run(g, r, 12, 875, 756, &cs);
+    const double budget = g.settings().budget_ms();
+    EXPECT_EQ(cs.back().scale, g.settings().scale_floor) << share;
+    EXPECT_GT(cs.back().step_factor, 1) << share;
+    for (size_t i = 7; i < t.size(); ++i) EXPECT_NEAR(t[i], budget, 0.15 * budget) << "share " << share << " frame " << i;
   }
 }

@@ -79,22 +79,53 @@ size_t exact_pixels(const Frame& got, const Frame& ref) {
 
 }  // namespace
 
-TEST(RefinementPlan, NestedGridsCoverEveryPixelOnce) {
+TEST(RefinementPlan, BaseGridThenBandsCoverEveryPixel) {
   for (auto [w, h] : {std::pair{61, 47}, {8, 8}, {875, 756}}) {
-    CostModel slow;  // 2 s for the full image: chunks split until each fits 35 ms
+    CostModel slow;  // 2 s for the full 875x756 image: bands of one tile row
     slow.add(1000, 3.0), slow.add(4000, 12.0);
-    for (const CostModel& m : {CostModel(), slow}) {
-      const std::vector<LatticeChunk> plan = plan_refinement(w, h, m, 35);
+    CostModel medium;  // 66 ms: two bands of 400 rows
+    medium.add(1000, 0.1), medium.add(4000, 0.4);
+    CostModel fast;  // 6.6 ms: one render of the whole image
+    fast.add(1000, 0.01), fast.add(4000, 0.04);
+    for (const CostModel* m : std::vector<const CostModel*>{&slow, &medium, &fast, nullptr}) {
+      const CostModel none;
+      const CostModel& band = m ? *m : none;
+      const std::vector<LatticeChunk> plan = plan_refinement(w, h, band, band, 35);
       std::vector<int> hits(size_t(w) * h, 0);
-      for (const LatticeChunk& c : plan) {
+      for (const LatticeChunk& c : plan)
         for (int j = 0; j < c.height(h); ++j)
-          for (int i = 0; i < c.width(w); ++i) ++hits[size_t(c.y + c.stride * j) * w + c.x + c.stride * i];
-        if (m.ready()) {
-          EXPECT_LE(m.predict(double(c.width(w)) * c.height(h)), 35.0) << c.stride;
-        }
+          for (int i = 0; i < c.width(w); ++i) ++hits[size_t(c.y + c.stride * (c.row0 + j)) * w + c.x + c.stride * i];
+      if (m && m->predict(double(w) * h) <= 35) {
+        ASSERT_EQ(plan.size(), 1u);
+        EXPECT_EQ(plan[0].stride, 1);
+        EXPECT_EQ(plan[0].height(h), h);
+        for (int n : hits) ASSERT_EQ(n, 1);
+        continue;
       }
-      for (int n : hits) ASSERT_EQ(n, 1);
       EXPECT_GE(plan.front().stride, 4);
+      // Then bands of stride 1, top to bottom, whole tile rows (but the last), each predicted
+      // within the chunk when a tile row is.
+      int next_row = 0;
+      for (size_t k = 1; k < plan.size(); ++k) {
+        const LatticeChunk& c = plan[k];
+        EXPECT_EQ(c.stride, 1);
+        EXPECT_EQ(c.row0, next_row);
+        if (k + 1 < plan.size()) {
+          EXPECT_EQ(c.height(h) % kBandRowMultiple, 0);
+        }
+        if (m && c.height(h) > kBandRowMultiple) {
+          EXPECT_LE(m->predict(double(w) * c.height(h)), 35.0);
+        }
+        next_row += c.height(h);
+      }
+      EXPECT_EQ(next_row, h);
+      if (m == &medium && w == 875) {
+        EXPECT_EQ(plan.size(), 3u) << "the base grid and two bands";
+      }
+      // Every pixel once, the base grid's twice.
+      const int g = plan.front().stride;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) ASSERT_EQ(hits[size_t(y) * w + x], x % g == 0 && y % g == 0 ? 2 : 1) << x << "," << y;
     }
   }
 }
@@ -109,12 +140,12 @@ TEST(RefineImage, InterpolatesFromTheFinestCompleteGridAndEndsExact) {
   RefineImage img;
   img.reset(w, h, std::make_shared<Frame>());
   size_t last_exact = 0;
-  for (const LatticeChunk& c : plan_refinement(w, h, CostModel(), 35)) {
+  for (const LatticeChunk& c : plan_refinement(w, h, CostModel(), CostModel(), 35)) {
     Frame compact;
     compact.resize(c.width(w), c.height(h));
     for (int j = 0; j < compact.height; ++j)
       for (int i = 0; i < compact.width; ++i)
-        std::memcpy(&compact.rgba[(size_t(j) * compact.width + i) * 4], full.pixel(c.x + c.stride * i, c.y + c.stride * j),
+        std::memcpy(&compact.rgba[(size_t(j) * compact.width + i) * 4], full.pixel(c.x + c.stride * i, c.y + c.stride * (c.row0 + j)),
                     16);
     img.add(c, compact);
     EXPECT_GT(img.exact_pixels(), last_exact);

@@ -50,13 +50,16 @@ GovernorChoice FrameGovernor::choose(int full_w, int full_h) const {
   if (work >= full_px) return c;  // full quality fits the budget
   c.scale = std::sqrt(work / full_px);
   if (c.scale >= floor) return c;
-  // At the floor: a larger sample distance, in quarter steps (rounded up) so that small changes
-  // of the fit do not change it.
+  // At the floor: a larger sample distance, in quarter steps so that small changes of the fit do
+  // not change it (the nearest: rounding up could leave the frame below the dead band for good).
   c.scale = floor;
   int w, h;
   scaled_size(full_w, full_h, floor, w, h);
-  const double need = work > 0 ? double(w) * double(h) / work : settings_.max_step_factor;
-  c.step_factor = std::clamp(std::ceil(need * 4.0) / 4.0, 1.0, std::max(1.0, settings_.max_step_factor));
+  // frame_work(px, f) = work: f = (1 - share) / (work / px - share); unreachable when even an
+  // endless step leaves more than the step-free share.
+  const double per = work / (double(w) * double(h)) - kStepFreeShare;
+  const double need = per > 0 ? (1 - kStepFreeShare) / per : settings_.max_step_factor;
+  c.step_factor = std::clamp(std::round(need * 4.0) / 4.0, 1.0, std::max(1.0, settings_.max_step_factor));
   return c;
 }
 
@@ -76,7 +79,7 @@ GovernorChoice FrameGovernor::next(int full_w, int full_h) {
   if (model_.ready()) {
     int w, h;
     scaled_size(full_w, full_h, current_.scale, w, h);
-    const double predicted = model_.predict(double(w) * double(h) / current_.step_factor);
+    const double predicted = model_.predict(frame_work(double(w) * double(h), current_.step_factor));
     const double budget = settings_.budget_ms();
     const bool at_top = current_.scale >= 1 && current_.step_factor <= 1;
     const bool at_bottom = current_.step_factor >= settings_.max_step_factor;
@@ -89,7 +92,7 @@ GovernorChoice FrameGovernor::next(int full_w, int full_h) {
 }
 
 void FrameGovernor::report(double pixels, double step_factor, double ms) {
-  model_.add(pixels / std::max(1.0, step_factor), ms);
+  model_.add(frame_work(pixels, step_factor), ms);
 }
 
 }  // namespace tauview::ui

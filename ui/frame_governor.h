@@ -2,14 +2,22 @@
 // interacts, it picks the render scale (per axis) and, only once the scale sits at its floor, a
 // larger sample distance, so that a frame costs about the budget (1000 / target fps ms).
 //
-// The cost model is fitted to the measured render times: ms = fixed + per_pixel * pixels /
-// step_factor (a larger sample distance takes proportionally fewer samples per ray), by a
-// weighted least-squares fit whose old frames decay (volumes, TFs and the machine's load change
-// as the user works). With one distinct frame size only, the fixed part keeps its last estimate.
+// The cost model is fitted to the measured render times: ms = fixed + per_pixel * work, work =
+// pixels x (kStepFreeShare + (1 - kStepFreeShare) / step_factor), by a weighted least-squares
+// fit whose old frames decay (volumes, TFs and the machine's load change as the user works).
+// With one distinct frame size only, the fixed part keeps its last estimate.
+//
+// Why not work = pixels / step_factor: a larger sample distance takes proportionally fewer
+// samples, but a ray's set-up, its walk through ESS's empty space and its packet's iteration
+// count do not shrink with it. Measured on bonsai (default TF, 263x227, the floor at 875x756):
+// 4x the step cost 0.53 of 1x (CPU time), not 0.25, so the old model expected a frame at the
+// floor to cost a quarter of what it did, and the governor settled over its budget there.
 //
 // Why hysteresis: a scale chosen from a noisy fit would change every frame, and the image would
 // shimmer. The governor keeps its scale while the predicted time stays inside a dead band
-// around the budget ([kLow, kHigh] x budget) and otherwise aims at kAim x budget.
+// ([kLow, kHigh] x budget) and otherwise aims at kAim x budget. The band sits below the budget:
+// what the user sees is the display interval (render plus the loop's own few ms), and its
+// median must meet the target fps.
 //
 // Plain code without clocks or threads: the caller measures and reports.
 #pragma once
@@ -26,7 +34,15 @@ struct GovernorSettings {
   double budget_ms() const { return 1000.0 / target_fps; }
 };
 
-// ms = fixed + per_pixel * work, work = pixels / step_factor: an exponentially weighted
+// The share of a pixel's cost that a larger sample distance does not reduce (above).
+inline constexpr double kStepFreeShare = 0.4;
+// The work of a frame of `pixels` at step_factor, in pixels at step factor 1.
+inline double frame_work(double pixels, double step_factor) {
+  const double f = step_factor > 1 ? step_factor : 1;
+  return pixels * (kStepFreeShare + (1 - kStepFreeShare) / f);
+}
+
+// ms = fixed + per_pixel * work (work: frame_work(), or plain pixels): an exponentially weighted
 // least-squares fit (each new frame weighs 1, older ones decay by kDecay per frame).
 class CostModel {
  public:
@@ -54,7 +70,7 @@ struct GovernorChoice {
 class FrameGovernor {
  public:
   // The dead band and the aim, as fractions of the budget.
-  static constexpr double kLow = 0.85, kHigh = 1.05, kAim = 0.95;
+  static constexpr double kLow = 0.85, kHigh = 0.97, kAim = 0.91;
 
   explicit FrameGovernor(GovernorSettings s = {}) : settings_(s) {}
   void set_settings(const GovernorSettings& s) { settings_ = s; }

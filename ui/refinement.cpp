@@ -7,39 +7,62 @@
 
 namespace tauview::ui {
 
-namespace {
-
-double chunk_pixels(const LatticeChunk& c, int w, int h) { return double(c.width(w)) * double(c.height(h)); }
-
-// Appends c, or its four sub-lattices of twice the stride while c is predicted over budget.
-void add_split(std::vector<LatticeChunk>& out, const LatticeChunk& c, int w, int h, const CostModel& cost,
-               double chunk_ms) {
-  if (chunk_pixels(c, w, h) <= 0) return;
-  // Split while over budget, but never into pieces whose fixed cost (ESS coverage, waking the
-  // workers) would dominate: more chunks would then only make the whole refinement slower.
-  const double px = chunk_pixels(c, w, h);
-  if (cost.ready() && c.stride * 2 <= kMaxLatticeStride && cost.predict(px) > chunk_ms &&
-      cost.per_pixel_ms() * px / 4 > 3 * cost.fixed_ms()) {
-    const int s = c.stride;
-    for (int dy : {0, s})
-      for (int dx : {0, s}) add_split(out, {2 * s, c.x + dx, c.y + dy}, w, h, cost, chunk_ms);
-    return;
-  }
-  out.push_back(c);
-}
-
-}  // namespace
-
-std::vector<LatticeChunk> plan_refinement(int w, int h, const CostModel& cost, double chunk_ms) {
+std::vector<LatticeChunk> plan_refinement(int w, int h, const CostModel& lattice, const CostModel& band,
+                                          double chunk_ms) {
   std::vector<LatticeChunk> plan;
+  const double full = double(w) * double(h);
+  if (band.ready() && band.predict(full) <= chunk_ms) {
+    plan.push_back({1, 0, 0, 0, 0});  // the whole image fits a chunk: nothing to refine through
+    return plan;
+  }
+  // The base grid: stride 4, coarser while its chunk would take longer than a chunk and its
+  // pixels still outweigh the fixed cost.
   int first = 4;
-  while (cost.ready() && first < kMaxLatticeStride && cost.predict(chunk_pixels({first, 0, 0}, w, h)) > chunk_ms &&
-         cost.per_pixel_ms() * chunk_pixels({first, 0, 0}, w, h) / 4 > 3 * cost.fixed_ms())
+  auto px = [&](int s) { return double(LatticeChunk{s, 0, 0}.width(w)) * LatticeChunk{s, 0, 0}.height(h); };
+  while (lattice.ready() && first < kMaxLatticeStride && lattice.predict(px(first)) > chunk_ms &&
+         lattice.per_pixel_ms() * px(first) / 4 > 3 * lattice.fixed_ms())
     first *= 2;
   plan.push_back({first, 0, 0});
-  for (int g = first / 2; g >= 1; g /= 2)
-    for (auto [x, y] : {std::pair{g, 0}, {0, g}, {g, g}}) add_split(plan, {2 * g, x, y}, w, h, cost, chunk_ms);
+  // Then bands (every pixel's work 1: the loop plans them again from the base grid's image).
+  for (const LatticeChunk& c : plan_bands(std::vector<double>(size_t(h), double(w)), 0, band, chunk_ms))
+    plan.push_back(c);
   return plan;
+}
+
+std::vector<LatticeChunk> plan_bands(const std::vector<double>& row_work, int row_begin, const CostModel& band,
+                                     double chunk_ms) {
+  std::vector<LatticeChunk> plan;
+  const int h = int(row_work.size());
+  for (int y = std::max(0, row_begin); y < h;) {
+    // Whole tile rows while the band stays predicted within the chunk (one at least).
+    int rows = std::min(kBandRowMultiple, h - y);
+    double work = 0;
+    for (int k = 0; k < rows; ++k) work += row_work[size_t(y + k)];
+    while (y + rows < h && band.ready()) {
+      const int more = std::min(kBandRowMultiple, h - y - rows);
+      double add = 0;
+      for (int k = 0; k < more; ++k) add += row_work[size_t(y + rows + k)];
+      if (band.predict(work + add) > chunk_ms) break;
+      rows += more, work += add;
+    }
+    if (!band.ready()) rows = std::min(h - y, std::max(kBandRowMultiple, (h + kDefaultBands - 1) / kDefaultBands / kBandRowMultiple * kBandRowMultiple));
+    plan.push_back({1, 0, 0, y, rows});
+    y += rows;
+  }
+  return plan;
+}
+
+std::vector<double> RefineImage::row_work() const {
+  const int g = complete_stride();
+  TAUVIEW_CHECK(g > 0);
+  std::vector<double> out(size_t(h_), 0.0);
+  for (int y = 0; y < h_; ++y) {
+    const float* row = image_->rgba.data() + size_t((y / g) * g) * size_t(w_) * 4;
+    double work = 0;
+    for (int x = 0; x < w_; x += g) work += row[size_t(x) * 4 + 3] > 0 ? 1.0 : kEmptyRayWork;
+    out[size_t(y)] = work * g;
+  }
+  return out;
 }
 
 void RefineImage::reset(int w, int h, std::shared_ptr<Frame> storage) {
@@ -59,22 +82,25 @@ void RefineImage::reset(int w, int h, std::shared_ptr<Frame> storage) {
 void RefineImage::add(const LatticeChunk& c, const Frame& compact) {
   const int cw = c.width(w_), ch = c.height(h_);
   TAUVIEW_CHECK(compact.width == cw && compact.height == ch);
-  size_t added = 0;
   for (int j = 0; j < ch; ++j) {
-    const int y = c.y + c.stride * j;
+    const int y = c.y + c.stride * (c.row0 + j);
     const float* src = compact.pixel(0, j);
-    for (int i = 0; i < cw; ++i) {
-      const size_t p = size_t(y) * size_t(w_) + size_t(c.x + c.stride * i);
-      std::memcpy(&image_->rgba[p * 4], src + size_t(i) * 4, 4 * sizeof(float));
-      if (!cast_[p]) cast_[p] = 1, ++added;
+    if (c.stride == 1 && c.x == 0) {  // a band row: one copy
+      std::memcpy(&image_->rgba[size_t(y) * size_t(w_) * 4], src, size_t(cw) * 4 * sizeof(float));
+    } else {
+      for (int i = 0; i < cw; ++i)
+        std::memcpy(&image_->rgba[(size_t(y) * size_t(w_) + size_t(c.x + c.stride * i)) * 4], src + size_t(i) * 4,
+                    4 * sizeof(float));
     }
-  }
-  exact_ += added;
-  // All of a chunk's pixels lie on grid g or none do (its stride is a multiple of every grid
-  // it can lie on, and the offsets decide).
-  for (size_t i = 0; i < std::size(kGrids); ++i) {
-    const int g = kGrids[i];
-    if (c.stride % g == 0 && c.x % g == 0 && c.y % g == 0) grid_cast_[i] += added;
+    // The newly cast pixels, and the grids they lie on (a band casts the base grid's again).
+    uint8_t* cast = cast_.data() + size_t(y) * size_t(w_);
+    for (int i = 0; i < cw; ++i) {
+      const int x = c.x + c.stride * i;
+      if (cast[x]) continue;
+      cast[x] = 1, ++exact_;
+      const int m = x | y;  // the grids are powers of two
+      for (size_t k = 0; k < std::size(kGrids); ++k) grid_cast_[k] += (m & (kGrids[k] - 1)) == 0;
+    }
   }
 }
 

@@ -1,12 +1,17 @@
-// Progressive refinement of one full-quality image (render_loop.h): coarse-to-fine passes over
-// a nested pixel grid, each pixel cast once by the renderer's pixel lattice
-// (RenderOptions::lattice_*), so the finished image is bit-identical to one full render.
+// Progressive refinement of one full-quality image (render_loop.h), each pixel cast by the
+// renderer's pixel lattice (RenderOptions::lattice_*), so the finished image is bit-identical to
+// one full render.
 //
-// The plan: the grid of stride S (4, or coarser when the cost model says its 1/16 of the image
-// would take longer than a chunk) first, then for each finer grid g = S/2 .. 1 the three
-// lattices of stride 2g at offsets (g, 0), (0, g), (g, g) that complete it. A lattice the cost
-// model predicts over the chunk budget is split into its four sub-lattices of twice the stride
-// (again while needed, up to stride 8, and not below a size whose fixed cost would dominate), so that a new image can be shown every chunk.
+// The plan: when the cost model says the whole image fits one chunk, one render of it. Else the
+// grid of stride S (4, or 8 when its 1/16 of the image would take longer than a chunk) first,
+// then the full-resolution image in bands of rows (stride 1, each sized by the cost model to fit
+// a chunk, whole tile rows) from top to bottom, so that a new image can be shown every chunk.
+// Why bands and not the finer lattices (stride 2, then 1) of a nested grid: a lattice's rays are
+// scattered over S times the screen, and its packets lose their coherence (longer rays per
+// packet, looser ESS coverage blocks): on bonsai at 875x756 the 4 stride-2 lattices cost 1.45x
+// one full render, the 16 stride-4 ones 2.7x, the 64 stride-8 ones 4.6x (2.4x-3.1x on a 512^3
+// volume). A band is as coherent as the full render; it casts again the 1/S^2 of its pixels the
+// base grid already has (6% at S = 4).
 //
 // The shown image: every cast pixel exactly, the others bilinear from the finest grid that is
 // complete (so each image has at least the exact pixels of the one before, and never a coarser
@@ -24,16 +29,33 @@ namespace tauview::ui {
 
 struct LatticeChunk {
   int stride = 1, x = 0, y = 0;
-  // The compact frame's size for a full image of w x h (0 when the lattice misses it).
+  int row0 = 0, rows = 0;  // a band: the lattice's rows [row0, row0 + rows) only (rows 0: all)
+  // The compact frame's size for a full image of w x h (0 when the chunk misses it).
   int width(int w) const { return x < w ? (w - x + stride - 1) / stride : 0; }
-  int height(int h) const { return y < h ? (h - y + stride - 1) / stride : 0; }
+  int height(int h) const {
+    const int rest = (y < h ? (h - y + stride - 1) / stride : 0) - row0;
+    return rest <= 0 ? 0 : rows > 0 && rows < rest ? rows : rest;
+  }
 };
 
-inline constexpr int kMaxLatticeStride = 8;  // at most 64 chunks of the finest grid
+inline constexpr int kMaxLatticeStride = 8;
+inline constexpr int kBandRowMultiple = 16;  // the renderer's tile rows
+inline constexpr int kDefaultBands = 4;      // without a cost model
 
-// The chunks for a w x h image. cost: the model of the frames so far (not ready: the plain
-// stride 4 / 2 / 1 plan); chunk_ms: the budget per chunk; step_factor as in the model.
-std::vector<LatticeChunk> plan_refinement(int w, int h, const CostModel& cost, double chunk_ms);
+// The chunks for a w x h image. lattice: the model of base-grid chunks (in pixels); band: the
+// model of full-resolution renders (ready or not: the default plan, a stride-4 grid then
+// kDefaultBands bands); chunk_ms: the budget per chunk.
+std::vector<LatticeChunk> plan_refinement(int w, int h, const CostModel& lattice, const CostModel& band,
+                                          double chunk_ms);
+
+// Bands of whole tile rows from row_begin to the bottom, each predicted by `band` (whose work is
+// in row_work's units) to fit chunk_ms, at least one tile row each. row_work: per image row.
+std::vector<LatticeChunk> plan_bands(const std::vector<double>& row_work, int row_begin, const CostModel& band,
+                                     double chunk_ms);
+
+// The work of a pixel whose base-grid ray saw nothing (ESS skips it almost for free), relative
+// to one that did: measured on bonsai, an empty band of rows costs about 1% of a full one.
+inline constexpr double kEmptyRayWork = 0.05;
 
 class RefineImage {
  public:
@@ -50,6 +72,10 @@ class RefineImage {
   // The image to show (w x h): cast pixels as rendered, the rest interpolated. Needs
   // complete_stride() > 0.
   void compose(Frame& out) const;
+  // Per image row, the work of casting it (in pixels): from the finest complete grid, a pixel
+  // counts 1 where the nearest grid ray in its row saw something (alpha > 0), else
+  // kEmptyRayWork. Needs complete_stride() > 0.
+  std::vector<double> row_work() const;
   // The image itself (complete(): the full render), and handing it over (for publishing).
   const Frame& pixels() const { return *image_; }
   std::shared_ptr<Frame> release() { return std::move(image_); }

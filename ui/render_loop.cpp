@@ -64,8 +64,8 @@ RenderLoop::~RenderLoop() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
-    stop_gen_.fetch_add(1);
     refine_gen_.fetch_add(1);
+    release_gen_.fetch_add(1);
   }
   wake_.notify_all();
   thread_.join();
@@ -80,6 +80,7 @@ void RenderLoop::set_view(ViewState v) {
     has_view_ = true;
     ++view_version_;
     refine_gen_.fetch_add(1);  // under the lock: the loop reads it with the version it matches
+    release_gen_.fetch_add(1);
     if (last_bump_ms_ < 0) last_bump_ms_ = now_ms();
   }
   wake_.notify_all();
@@ -94,6 +95,7 @@ void RenderLoop::interact(InputPhase phase, ViewState v, double t_ms) {
     last_input_ms_ = t_ms;
     interacting_ = phase != InputPhase::end;
     refine_gen_.fetch_add(1);
+    if (phase == InputPhase::end) release_gen_.fetch_add(1);
     if (last_bump_ms_ < 0) last_bump_ms_ = now_ms();
   }
   wake_.notify_all();
@@ -163,7 +165,8 @@ struct RenderLoop::Worker {
   int renderer_threads = -1;
   FramePool pool;
   FrameGovernor governor;
-  CostModel refine_cost;          // lattice chunks (their rays are spread out: a cost of their own)
+  CostModel lattice_cost;         // base-grid chunks (their rays are spread out: a cost of their own)
+  CostModel band_cost;            // full-resolution bands, in RefineImage::row_work() units
   bool governor_interacting = false;
   bool governor_taught = false;      // the first refinement's chunks taught the governor
   uint64_t interactive_version = 0;  // the view version of the last interactive frame
@@ -205,7 +208,7 @@ struct RenderLoop::Worker {
     return coarse;
   }
 
-  void interactive(const ViewState& v, uint64_t version, double input_t);
+  void interactive(const ViewState& v, uint64_t version, double input_t, uint64_t release_gen);
   void refine(const ViewState& v, uint64_t version, uint64_t gen, double input_t);
 };
 
@@ -213,7 +216,7 @@ void RenderLoop::run() {
   Worker w(*this);
   for (;;) {
     ViewState v;
-    uint64_t version = 0, gen = 0;
+    uint64_t version = 0, gen = 0, release_gen = 0;
     bool interacting = false;
     double input_t = -1;
     {
@@ -244,12 +247,13 @@ void RenderLoop::run() {
       v = view_;
       version = view_version_;
       gen = refine_gen_.load();
+      release_gen = release_gen_.load();
       last_bump_ms_ = -1;  // the next input's time: what a cancel of this render waits from
       interacting = interacting_;
       input_t = last_input_ms_;
     }
     if (interacting) {
-      w.interactive(v, version, input_t);
+      w.interactive(v, version, input_t, release_gen);
     } else {
       if (w.governor_interacting) {
         w.governor.end_interaction();
@@ -262,7 +266,7 @@ void RenderLoop::run() {
 
 // [SECTION] Governed interactive frames
 
-void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, double input_t) {
+void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, double input_t, uint64_t release_gen) {
   int fw, fh;
   full_size(v, fw, fh);
   if (!governor_interacting) {
@@ -286,7 +290,9 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
     o.width = w, o.height = h;
     o.lattice_stride = 1, o.lattice_x = o.lattice_y = 0;
     std::shared_ptr<Frame> frame = pool.acquire(w, h);
-    const CancelToken cancel{&loop.stop_gen_, 0};  // moves do not cancel a governed frame
+    // Moves do not cancel a governed frame (at 120 Hz input none would finish); a release or a
+    // change without an interaction does: refinement of the view then starts at once.
+    const CancelToken cancel{&loop.release_gen_, release_gen};
     const auto t = std::chrono::steady_clock::now();
     out.stats = renderer_for(o).render(*scene, v.camera, o, *frame, &cancel);
     out.render_ms = ms_since(t);
@@ -326,31 +332,83 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
     if (!v.scene) throw Error("no scene to render");
     const Scene& scene = *v.scene;
     out.step = scene.tables->step;
-    // Chunks leave room in the 50 ms for composing the shown image.
+    // Chunks leave room in the 50 ms for composing the shown image. Whether the whole image
+    // fits one: the governed frames' model (at step factor 1 its work is pixels).
     const double chunk_ms = 0.7 * kRefineChunkMs;
-    const std::vector<LatticeChunk> plan = plan_refinement(fw, fh, refine_cost, chunk_ms);
-    RefineImage image;
-    image.reset(fw, fh, pool.acquire(fw, fh));
+    std::vector<LatticeChunk> plan = plan_refinement(fw, fh, lattice_cost, governor.model(), chunk_ms);
+    // The bands' model, in row_work() units, once the base grid is known (below).
+    CostModel bands;
     const CancelToken cancel{&loop.refine_gen_, gen};
     const auto t_start = std::chrono::steady_clock::now();
-    double last_shown = 0;
-    int shown_stride = 0;
     RenderOptions o = v.options;
     o.width = fw, o.height = fh;
     Renderer& r = renderer_for(o);
-    for (size_t i = 0; i < plan.size(); ++i) {
-      const LatticeChunk& c = plan[i];
+    if (plan.size() == 1 && plan[0].stride == 1 && plan[0].row0 == 0 && plan[0].rows == 0) {
+      // One render of the whole image, straight into the frame to publish.
+      o.lattice_stride = 1, o.lattice_x = o.lattice_y = 0, o.lattice_row0 = o.lattice_rows = 0;
+      std::shared_ptr<Frame> frame = pool.acquire(fw, fh);
+      out.stats = r.render(scene, v.camera, o, *frame, &cancel);
+      const double ms = ms_since(t_start);
+      if (out.stats.cancelled) return loop.count_cancel();
+      if (!governor_taught) governor.report(double(fw) * fh, 1, ms);
+      out.render_ms = ms;
+      out.pass = Pass::final;
+      out.frame = std::move(frame);
+    }
+    RefineImage image;
+    if (!out.frame) image.reset(fw, fh, pool.acquire(fw, fh));
+    std::vector<double> row_work;  // per row, from the base grid
+    const auto band_work = [&](const LatticeChunk& c) {
+      if (row_work.empty()) return double(c.width(fw)) * c.height(fh);
+      double w = 0;
+      for (int k = 0; k < c.height(fh); ++k) w += row_work[size_t(c.row0 + k)];
+      return w;
+    };
+    double last_shown = 0;
+    int shown_stride = 0;
+    for (size_t i = 0; i < plan.size() && !out.frame; ++i) {
+      const LatticeChunk c = plan[i];  // a copy: the plan is replanned below
       o.lattice_stride = c.stride, o.lattice_x = c.x, o.lattice_y = c.y;
+      o.lattice_row0 = c.row0, o.lattice_rows = c.rows;
       const auto t = std::chrono::steady_clock::now();
       out.stats = r.render(scene, v.camera, o, scratch, &cancel);
       const double ms = ms_since(t);
       if (out.stats.cancelled) return loop.count_cancel();
       const double px = double(scratch.width) * scratch.height;
-      refine_cost.add(px, ms);
+      const double work = c.stride == 1 ? band_work(c) : px;
+      if (c.stride == 1) {
+        band_cost.add(work, ms), bands = band_cost;
+        // The remaining bands, sized by what this one cost.
+        if (!row_work.empty() && i + 1 < plan.size()) {
+          const std::vector<LatticeChunk> b = plan_bands(row_work, c.row0 + c.height(fh), bands, chunk_ms);
+          plan.resize(i + 1);
+          plan.insert(plan.end(), b.begin(), b.end());
+        }
+      } else {
+        lattice_cost.add(px, ms);
+      }
       // Until governed frames have taught the governor, the chunks do (its first interaction
       // then starts near the budget).
       if (!governor_taught) governor.report(px, 1, ms);
       image.add(c, scratch);
+      if (c.stride > 1 && i == 0 && image.complete_stride() > 0) {
+        // The base grid shows where the rays will cost (the object) and where ESS makes them
+        // almost free: plan the bands by it.
+        row_work = image.row_work();
+        if (!band_cost.ready()) {
+          // No band measured yet: the governed frames' per-pixel model, spread over the work.
+          double total = 0;
+          for (double rw : row_work) total += rw;
+          const double full_ms = governor.model().predict(double(fw) * fh);
+          if (governor.model().ready() && total > 0)
+            bands.add(total, full_ms), bands.add(total / 4, governor.model().predict(double(fw) * fh / 4));
+        } else {
+          bands = band_cost;
+        }
+        const std::vector<LatticeChunk> b = plan_bands(row_work, 0, bands, chunk_ms);
+        plan.resize(1);
+        plan.insert(plan.end(), b.begin(), b.end());
+      }
       const double now = ms_since(t_start);
       out.render_ms = now;
       if (image.complete()) {
@@ -364,9 +422,12 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       // release at the latest), then whenever waiting for the next chunk would leave the
       // image older than a chunk's time, or a finer grid completes.
       const bool sharp = !shown_interactive || 1.0 / stride >= shown_scale - 1e-9 || now >= kRefineChunkMs;
-      const double next_ms = i + 1 < plan.size()
-                                 ? refine_cost.predict(double(plan[i + 1].width(fw)) * plan[i + 1].height(fh))
-                                 : 0;
+      double next_ms = 0;
+      if (i + 1 < plan.size()) {
+        const LatticeChunk& n = plan[i + 1];
+        const double npx = double(n.width(fw)) * n.height(fh);
+        next_ms = n.stride == 1 ? bands.predict(band_work(n)) : lattice_cost.predict(npx);
+      }
       const bool due = now + next_ms - last_shown > kRefineChunkMs || (shown_stride && stride < shown_stride) ||
                        shown_stride == 0;
       if (!sharp || !due) continue;

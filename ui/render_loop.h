@@ -8,15 +8,16 @@
 // - While an interaction runs: governed frames (frame_governor.h). Each takes the newest
 //   ViewState when it starts, at the governor's scale and sample distance; a new move does not
 //   cancel the frame in flight (at 120 Hz input no frame would ever finish), the next frame
-//   simply takes the newest state.
+//   simply takes the newest state. A release (or set_view) does: the frame in flight shows an
+//   older view, and refinement of the released one starts at once instead of a frame later.
 // - When the interaction ends (an `end` event, or no move for kRestMs), and after a change made
-//   without an interaction (set_view): progressive refinement (refinement.h). Coarse-to-fine
-//   passes over a nested pixel grid (stride 4, 2, 1) of the full-quality image, each pixel cast
-//   once (the renderer's pixel lattice gives bit-identical rays), chunked by the cost model so
-//   that a new image appears at least every kRefineChunkMs, the missing pixels interpolated.
-//   The last image (pass `final`) is bit-identical to one Renderer::render of the full image.
-//   A refinement image is shown once it is at least as sharp as the interactive frame on
-//   screen (or kRefineChunkMs after the release at the latest).
+//   without an interaction (set_view): progressive refinement (refinement.h). One render of the
+//   full-quality image when the cost model says it fits a chunk; else a stride-4 grid, then the
+//   full-resolution image in bands of rows, chunked by the cost model so that a new image can
+//   appear at least every kRefineChunkMs, the missing pixels interpolated. The last image (pass
+//   `final`) is bit-identical to one Renderer::render of the full image. A refinement image is
+//   shown once it is at least as sharp as the interactive frame on screen (or kRefineChunkMs
+//   after the release at the latest).
 // - Any input (interact() with start or move, or set_view) cancels a refinement at its next
 //   tile (CancelToken) and goes back to governed frames.
 // - With the governor off (GovernorSettings::enabled = false) interactive frames are full
@@ -121,7 +122,8 @@ class RenderLoop {
   std::function<void()> on_publish_;
   const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::atomic<uint64_t> refine_gen_{0};  // bumped by input: cancels refinement
-  std::atomic<uint64_t> stop_gen_{0};    // bumped once at shutdown: cancels everything
+  // Bumped by a release, set_view and shutdown: cancels a governed frame in flight.
+  std::atomic<uint64_t> release_gen_{0};
   std::atomic<uint64_t> cancelled_{0};
   mutable std::mutex mutex_;
   mutable std::condition_variable wake_, done_;
