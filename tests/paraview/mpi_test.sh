@@ -31,6 +31,14 @@ if [ "$ordered" -eq 0 ]; then echo "mpi_test: ordered compositing was not on"; f
 # must report an empty piece (and the run must still pass).
 expect=${TAUVIEW_EXPECT_EXTENTS:-$n}
 if [ "$(echo "$extents" | grep -c extent)" -ne "$expect" ]; then echo "mpi_test: expected $expect different extents"; fail=1; fi
+# TAUVIEW_EXPECT_PLANES=K: K different one-plane pieces must be reported.
+if [ -n "${TAUVIEW_EXPECT_PLANES:-}" ]; then
+  planes=$(grep -o "tauview: one-plane piece ([^)]*)" "$log" | sort -u)
+  echo "$planes"
+  if [ "$(echo "$planes" | grep -c one-plane)" -ne "$TAUVIEW_EXPECT_PLANES" ]; then
+    echo "mpi_test: expected $TAUVIEW_EXPECT_PLANES different one-plane pieces"; fail=1
+  fi
+fi
 if [ "${TAUVIEW_EXPECT_EMPTY:-0}" = "1" ]; then
   if grep -q "tauview: empty piece" "$log"; then grep -m1 "tauview: empty piece" "$log"
   else echo "mpi_test: no rank reported an empty piece"; fail=1; fi

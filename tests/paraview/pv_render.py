@@ -3,7 +3,12 @@ and checks the images: against `tauview render` of the same camera and TF, and a
 of another run (one rank). Exit status 1 when a check fails.
 
 pvbatch pv_render.py --plugin TauviewVolume.so --raw FILE --dims X,Y,Z --tf TF.json
-        --out PREFIX [--methods preint,standard] [--tauview BIN] [--compare PREFIX]
+        --out PREFIX [--methods preint,standard] [--shaded preint-full standard/fixed:40,30]
+        [--tauview BIN] [--compare PREFIX]
+
+--shaded renders these methods again with the volume property's shading on (VTK's defaults:
+ambient 0.1, diffuse 0.7, specular 0.2, power 10), each with a headlight or, after a slash, a
+light as `tauview render --light` takes it (the representation's TauviewLight properties).
 """
 import argparse
 import json
@@ -27,6 +32,7 @@ def parse():
     p.add_argument("--tf", required=True)
     p.add_argument("--out", required=True)
     p.add_argument("--methods", default="preint")
+    p.add_argument("--shaded", nargs="+", default=[], help="methods rendered again with shading: METHOD[/LIGHT] ...")
     p.add_argument("--size", type=int, default=256)
     p.add_argument("--azimuth", type=float, default=62.0)
     p.add_argument("--elevation", type=float, default=24.0)
@@ -35,11 +41,13 @@ def parse():
     p.add_argument("--ortho", action="store_true")
     p.add_argument("--no-ess", action="store_true")
     p.add_argument("--min-pixels", type=int, default=100, help="fewest non-black pixels an image must have")
+    p.add_argument("--max-pixels", type=int, help="most non-black pixels an image may have")
     p.add_argument("--tauview")
     p.add_argument("--compare")
     p.add_argument("--rmse", type=float, default=1.0, help="max RMSE against tauview render, in 1/255")
     p.add_argument("--mean", type=float, default=0.5, help="max mean difference against --compare, in 1/255")
     p.add_argument("--p99", type=float, default=2.0, help="max 99th percentile against --compare, in 1/255")
+    p.add_argument("--shaded-max", type=int, help="max difference of a shaded image against --compare, in 1/255")
     return p.parse_args()
 
 
@@ -160,37 +168,69 @@ def main():
     rep.TauviewEmptySpaceSkipping = 0 if args.no_ess else 1
 
     failed = []
+    unshaded = {}
     ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
-    for method in args.methods.split(","):
+    runs = [(m, None) for m in args.methods.split(",") if m]
+    runs += [(e.split("/")[0], e.split("/")[1] if "/" in e else "head") for e in args.shaded]
+    for method, light in runs:
         rep.TauviewMethod = method
+        name = method
+        shade_args = []
+        rep.Shade = 0 if light is None else 1
+        if light is not None:
+            rep.Ambient, rep.Diffuse, rep.Specular, rep.SpecularPower = 0.1, 0.7, 0.2, 10.0
+            if light == "head":
+                rep.TauviewLight = "headlight"
+            else:
+                az, el = (float(v) for v in light[len("fixed:"):].split(","))
+                rep.TauviewLight = "fixed"
+                rep.TauviewLightAzimuth, rep.TauviewLightElevation = az, el
+            name = "%s_shade_%s" % (method, light.replace(":", "").replace(",", "_"))
+            shade_args = ["--shade", "--ambient", "0.1", "--diffuse", "0.7", "--specular", "0.2",
+                          "--specular-power", "10", "--light", light]
         Render(view)
-        out = "%s_%s.png" % (args.out, method)
+        out = "%s_%s.png" % (args.out, name)
         SaveScreenshot(out, view, ImageResolution=[args.size, args.size], TransparentBackground=0)
         img = read_png(out)
         alpha_pixels = sum(1 for i in range(0, len(img[2]), 3) if img[2][i:i + 3] != b"\0\0\0")
-        print("ranks %d method %s: %d non-black pixels" % (ranks, method, alpha_pixels))
+        print("ranks %d method %s: %d non-black pixels" % (ranks, name, alpha_pixels))
         if alpha_pixels < args.min_pixels:
-            failed.append("%s: the image is (nearly) empty" % method)
+            failed.append("%s: the image is (nearly) empty" % name)
+        if args.max_pixels is not None and alpha_pixels > args.max_pixels:
+            failed.append("%s: %d non-black pixels (at most %d expected)" % (name, alpha_pixels, args.max_pixels))
+        if light is None:
+            unshaded[method] = img
+        elif method in unshaded:
+            # Shading must have reached the image: it differs from the unshaded one.
+            st = diff_stats(img, unshaded[method])
+            print("  against unshaded: mean %.3f/255" % st[1])
+            if st[1] < 1.0:
+                failed.append("%s: mean %.3f/255 against unshaded (shading not applied?)" % (name, st[1]))
         if args.tauview:
-            ref = "%s_%s_tauview.png" % (args.out, method)
+            ref = "%s_%s_tauview.png" % (args.out, name)
             subprocess.run([args.tauview, "render", args.raw, "--dims", args.dims, "--type", "uint8",
                             "--tf", args.tf, "--method", method, "--step", str(args.step),
                             "--threshold", str(args.threshold), "--size", str(args.size),
                             "--azimuth", str(args.azimuth), "--elevation", str(args.elevation),
                             "--background", "0,0,0", "-o", ref] + (["--ortho"] if args.ortho else []) +
-                           (["--no-ess"] if args.no_ess else []), check=True)
+                           (["--no-ess"] if args.no_ess else []) + shade_args, check=True)
             st = diff_stats(img, read_png(ref))
             print("  against tauview render: RMSE %.3f/255, mean %.3f/255, p99 %d/255, max %d/255" % st)
             if st[0] > args.rmse:
-                failed.append("%s: RMSE %.3f/255 against tauview render (limit %.3f)" % (method, st[0], args.rmse))
+                failed.append("%s: RMSE %.3f/255 against tauview render (limit %.3f)" % (name, st[0], args.rmse))
         if args.compare:
-            st = diff_stats(img, read_png("%s_%s.png" % (args.compare, method)))
+            st = diff_stats(img, read_png("%s_%s.png" % (args.compare, name)))
             print("  against %s: RMSE %.3f/255, mean %.3f/255, p99 %d/255, max %d/255" % ((args.compare,) + st))
             if st[1] > args.mean or st[2] > args.p99:
-                failed.append("%s: mean %.3f/255, p99 %d/255 against the other run" % (method, st[1], st[2]))
+                failed.append("%s: mean %.3f/255, p99 %d/255 against the other run" % (name, st[1], st[2]))
+            # The largest difference is where a piece's gradients would differ from the whole
+            # volume's: at its boundary, if the neighbour's voxels were missing (one ghost plane
+            # too few gave 5/255 on neghip, two ranks; the 8-bit compositing alone gives 2/255).
+            if light is not None and args.shaded_max is not None and st[3] > args.shaded_max:
+                failed.append("%s: max %d/255 against the other run (limit %d)" % (name, st[3], args.shaded_max))
     for f in failed:
         print("FAILED " + f)
-    print("%d passed, %d failed" % (len(args.methods.split(",")) - len(set(f.split(":")[0] for f in failed)),
+    print("%d passed, %d failed" % (len(runs) - len(set(f.split(":")[0] for f in failed)),
                                     len(set(f.split(":")[0] for f in failed))))
     sys.stdout.flush()
     if failed:

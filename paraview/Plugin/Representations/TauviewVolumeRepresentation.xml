@@ -44,6 +44,25 @@
         number_of_elements="1" default_values="0">
         <Documentation>Render threads per rank (0: one per hardware thread).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="TauviewLight" command="SetTauviewLight"
+        number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="headlight" />
+          <Entry value="1" text="fixed" />
+        </EnumerationDomain>
+        <Documentation>The light of shading (Shade, Ambient, Diffuse, Specular and SpecularPower
+          are the volume property's): at the camera, or fixed in the scene.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="TauviewLightAzimuth" command="SetTauviewLightAzimuth"
+        number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="-360" max="360" />
+        <Documentation>Fixed light: azimuth in degrees (0: from +z, 90: from +x).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TauviewLightElevation" command="SetTauviewLightElevation"
+        number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="-90" max="90" />
+        <Documentation>Fixed light: elevation in degrees (90: from +y).</Documentation>
+      </DoubleVectorProperty>
     </RepresentationProxy>
 
     <Extension name="UniformGridRepresentation">
@@ -63,6 +82,9 @@
           <Property name="TauviewEarlyRayTermination" />
           <Property name="TauviewEmptySpaceSkipping" />
           <Property name="TauviewThreads" />
+          <Property name="TauviewLight" />
+          <Property name="TauviewLightAzimuth" />
+          <Property name="TauviewLightElevation" />
         </ExposedProperties>
       </SubProxy>
     </Extension>

@@ -1,5 +1,5 @@
 // [SECTION] The piece as a tauview volume (types, window)
-// [SECTION] The transfer function from the volume property
+// [SECTION] The transfer function and shading from the volume property
 // [SECTION] Camera, screen rectangle and piece boxes
 // [SECTION] Render
 #include "vtkTauviewVolumeMapper.h"
@@ -68,6 +68,7 @@ public:
   vtkMTimeType SceneTime = 0;
   int SceneMethod = -1;
   double SceneStep = 0, SceneThreshold = 0;
+  bool SceneShade = false;
   std::unique_ptr<tauview::Renderer> Renderer;
   int RendererThreads = -1;
   tauview::Frame Frame;
@@ -175,7 +176,7 @@ bool MakeVolume(vtkDataArray* a, const int dims[3], const double spacing[3], con
   }
 }
 
-// [SECTION] The transfer function from the volume property
+// [SECTION] The transfer function and shading from the volume property
 
 // The colour TF and scalar opacity sampled at the table's entries: VTK interpolates opacity
 // linearly, tauview interpolates tau = -ln(1 - a) / unit linearly between points, so the two
@@ -201,6 +202,22 @@ tauview::TransferFunction SampleTf(vtkVolumeProperty* prop, const tauview::DataW
     tf.color.push_back({ s, rgb[0], rgb[1], rgb[2] });
   }
   return tf;
+}
+
+// tauview's lighting from the volume property's (component 0), held to the ranges tauview
+// accepts (coefficients [0, 10], power [1, 128]; ParaView's default power is 100).
+tauview::Shading ShadingFrom(vtkVolumeProperty* prop, int light, double azimuth, double elevation)
+{
+  tauview::Shading s;
+  s.on = prop->GetShade(0) != 0;
+  s.ambient = std::clamp(prop->GetAmbient(0), 0.0, 10.0);
+  s.diffuse = std::clamp(prop->GetDiffuse(0), 0.0, 10.0);
+  s.specular = std::clamp(prop->GetSpecular(0), 0.0, 10.0);
+  s.specular_power = std::clamp(prop->GetSpecularPower(0), 1.0, 128.0);
+  s.headlight = light == 0;
+  s.light_azimuth = std::isfinite(azimuth) ? azimuth : 0.0;
+  s.light_elevation = std::isfinite(elevation) ? elevation : 0.0;
+  return s;
 }
 
 // [SECTION] Camera, screen rectangle and piece boxes
@@ -238,12 +255,17 @@ void vtkTauviewVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   int dims[3];
   input->GetDimensions(dims);
-  // An empty or one-plane piece has no cell to sample: it draws nothing.
+  // An empty or one-plane piece has no cell to sample: it draws nothing (tauview's volumes need
+  // two points per axis).
   if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
   {
     if (LogEnabled())
     {
-      std::fprintf(stderr, "tauview: empty piece (%d x %d x %d points), nothing drawn\n", dims[0], dims[1], dims[2]);
+      int e[6];
+      input->GetExtent(e);
+      const bool empty = dims[0] < 1 || dims[1] < 1 || dims[2] < 1;
+      std::fprintf(stderr, "tauview: %s piece (%d x %d x %d points, extent %d %d %d %d %d %d), nothing drawn\n",
+        empty ? "empty" : "one-plane", dims[0], dims[1], dims[2], e[0], e[1], e[2], e[3], e[4], e[5]);
     }
     return;
   }
@@ -326,7 +348,8 @@ void vtkTauviewVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       tfTime = std::max(tfTime, pwf->GetMTime());
     }
-    if (!in.HasScene || in.SceneTime != tfTime || in.SceneMethod != this->Method ||
+    const tauview::Shading shading = ShadingFrom(prop, this->Light, this->LightAzimuth, this->LightElevation);
+    if (!in.HasScene || in.SceneTime != tfTime || in.SceneMethod != this->Method || in.SceneShade != shading.on ||
       in.SceneStep != this->SampleDistance || in.SceneThreshold != this->Threshold ||
       in.Window.lo != window.lo || in.Window.hi != window.hi)
     {
@@ -339,12 +362,13 @@ void vtkTauviewVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       }
       const tauview::TransferFunction tf = SampleTf(prop, window, entries);
       in.Scene = tauview::make_scene(
-        in.Volume, tf, method, this->SampleDistance, threshold, window, entries);
+        in.Volume, tf, method, this->SampleDistance, threshold, window, entries, shading.on);
       in.HasScene = true;
       in.SceneTime = tfTime;
       in.SceneMethod = this->Method;
       in.SceneStep = this->SampleDistance;
       in.SceneThreshold = this->Threshold;
+      in.SceneShade = shading.on;
       in.Window = window;
     }
 
@@ -440,6 +464,7 @@ void vtkTauviewVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     o.layout = tv.voxel_count() * (tv.is16 ? 16 : 8) <= kRedundantBytes ? tauview::Layout::redundant : tauview::Layout::plain;
     o.nominal = false;
     o.piece = piece;
+    o.shading = shading;
     if (!in.Renderer || in.RendererThreads != this->Threads)
     {
       in.Renderer = std::make_unique<tauview::Renderer>(this->Threads);
@@ -479,9 +504,9 @@ void vtkTauviewVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.Display->Draw(ren, vol, int(x0), int(y0), w, h, in.Pixels.data());
     if (LogEnabled())
     {
-      std::fprintf(stderr, "tauview: extent %d %d %d %d %d %d own %d %d %d %d %d %d image %dx%d at %d,%d render %.2f ms\n",
+      std::fprintf(stderr, "tauview: extent %d %d %d %d %d %d own %d %d %d %d %d %d image %dx%d at %d,%d shade %d render %.2f ms\n",
         ext[0], ext[1], ext[2], ext[3], ext[4], ext[5], own[0], own[1], own[2], own[3], own[4], own[5], w, h,
-        int(x0), int(y0), this->LastRenderMilliseconds);
+        int(x0), int(y0), int(shading.on), this->LastRenderMilliseconds);
     }
   }
   catch (const tauview::Error& e)
@@ -498,5 +523,7 @@ void vtkTauviewVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Threshold: " << this->Threshold << "\n"
      << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n"
      << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n"
-     << indent << "Threads: " << this->Threads << "\n";
+     << indent << "Threads: " << this->Threads << "\n"
+     << indent << "Light: " << (this->Light ? "fixed" : "head") << " " << this->LightAzimuth << ", "
+     << this->LightElevation << "\n";
 }

@@ -11,6 +11,11 @@
  * IceT's per-rank viewports work. With SetPieceExtents(), samples sit where the whole volume's
  * ray puts them and the piece composites only the segments ending in its own (non-ghost)
  * extent: the ranks' segments add up to the serial ray (docs/paraview.md).
+ *
+ * Shading (tauview's gradient lighting) follows the volume property: ShadeOn, Ambient, Diffuse,
+ * Specular and SpecularPower of component 0, so ParaView's own "Shade" and lighting properties
+ * drive it. VTK has no single-light choice on the property: the light (headlight or fixed in the
+ * scene) is this mapper's.
  */
 #ifndef vtkTauviewVolumeMapper_h
 #define vtkTauviewVolumeMapper_h
@@ -46,6 +51,14 @@ public:
   /// Render threads per rank; 0: one per hardware thread.
   vtkSetClampMacro(Threads, int, 0, 1024);
   vtkGetMacro(Threads, int);
+  /// The shading light: 0 a headlight, 1 fixed in the scene, arriving from (LightAzimuth,
+  /// LightElevation) degrees in tauview's orbit convention (0, 0: from +z; `--light fixed:AZ,EL`).
+  vtkSetClampMacro(Light, int, 0, 1);
+  vtkGetMacro(Light, int);
+  vtkSetMacro(LightAzimuth, double);
+  vtkGetMacro(LightAzimuth, double);
+  vtkSetMacro(LightElevation, double);
+  vtkGetMacro(LightElevation, double);
 
   /// This rank's own extent (without ghost planes) and the whole extent, in the input's index
   /// space. Not set (or whole empty): the input is the whole volume.
@@ -64,6 +77,9 @@ protected:
   double EarlyRayTermination = 0.004;
   bool EmptySpaceSkipping = true;
   int Threads = 0;
+  int Light = 0;
+  double LightAzimuth = 0.0;
+  double LightElevation = 0.0;
   int OwnExtent[6] = { 0, -1, 0, -1, 0, -1 };
   int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
   double LastRenderMilliseconds = 0.0;

@@ -34,8 +34,11 @@ void vtkTauviewVolumeRepresentation::SetTauviewSampleDistance(double d)
 {
   this->TauviewMapper->SetSampleDistance(d);
   // The segment entering a piece starts up to d before its own box: that many ghost planes
-  // (at the data's spacing of the last update; 1 for d up to one voxel).
-  const int ghosts = std::max(1, int(std::ceil(this->TauviewMapper->GetSampleDistance() / this->MinSpacing - 1e-9)));
+  // (at the data's spacing of the last update; 1 for d up to one voxel). Shading's gradient at
+  // the outermost of them is a central difference: one plane more, so that a piece's gradients
+  // are those of the whole volume (taken always: Shade is the volume property's, set apart from
+  // this representation, and one plane is cheap).
+  const int ghosts = 1 + std::max(1, int(std::ceil(this->TauviewMapper->GetSampleDistance() / this->MinSpacing - 1e-9)));
   if (ghosts != this->GhostLevels)
   {
     this->GhostLevels = ghosts;
@@ -61,6 +64,21 @@ void vtkTauviewVolumeRepresentation::SetTauviewEmptySpaceSkipping(bool on)
 void vtkTauviewVolumeRepresentation::SetTauviewThreads(int n)
 {
   this->TauviewMapper->SetThreads(n);
+}
+
+void vtkTauviewVolumeRepresentation::SetTauviewLight(int light)
+{
+  this->TauviewMapper->SetLight(light);
+}
+
+void vtkTauviewVolumeRepresentation::SetTauviewLightAzimuth(double degrees)
+{
+  this->TauviewMapper->SetLightAzimuth(degrees);
+}
+
+void vtkTauviewVolumeRepresentation::SetTauviewLightElevation(double degrees)
+{
+  this->TauviewMapper->SetLightElevation(degrees);
 }
 
 int vtkTauviewVolumeRepresentation::RequestUpdateExtent(

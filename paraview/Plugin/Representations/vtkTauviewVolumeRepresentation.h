@@ -4,7 +4,8 @@
  *
  * vtkImageVolumeRepresentation reports each rank's bounds for ordered compositing; this
  * subclass swaps in vtkTauviewVolumeMapper, asks the pipeline for the ghost planes that the
- * segment entering a piece needs (ceil(d / spacing)), reports the piece's own (non-ghost)
+ * segment entering a piece needs (ceil(d / spacing), plus one for the central-difference
+ * gradients of shading at those planes), reports the piece's own (non-ghost)
  * bounds for the compositing order, and forwards tauview's options.
  */
 #ifndef vtkTauviewVolumeRepresentation_h
@@ -34,6 +35,9 @@ public:
   void SetTauviewEarlyRayTermination(double a);
   void SetTauviewEmptySpaceSkipping(bool on);
   void SetTauviewThreads(int n);
+  void SetTauviewLight(int light);  // 0 headlight, 1 fixed
+  void SetTauviewLightAzimuth(double degrees);
+  void SetTauviewLightElevation(double degrees);
   ///@}
 
 protected:
@@ -46,7 +50,7 @@ protected:
   void UpdateMapperParameters() override;
 
   vtkTauviewVolumeMapper* TauviewMapper;
-  int GhostLevels = 1;
+  int GhostLevels = 2;
   double MinSpacing = 1.0;
   int OwnExtent[6] = { 0, -1, 0, -1, 0, -1 };
   double OwnBounds[6] = { 1, -1, 1, -1, 1, -1 };
