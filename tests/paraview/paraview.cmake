@@ -14,9 +14,9 @@ set(pv_data ${PROJECT_SOURCE_DIR}/../shared/data/neghip_64x64x64_uint8.raw)
 set(pv_tf ${PROJECT_SOURCE_DIR}/../shared/tf/table1.json)
 set(pv_methods standard,preint,preint-simple,preint-exact,preint-full,reference)
 # Shaded (the volume property's Shade with VTK's default coefficients): a headlight for each
-# table method, and one fixed light. Not the shaded `reference`: it takes 19 s per 256^2 image
-# (twice per run), and ignores the piece boxes in this renderer.
-set(pv_shaded standard preint preint-simple preint-exact preint-full preint-full/fixed:40,30)
+# table method, one fixed light, and gradient opacity (TauviewGradientOpacity, 20..60). Not the
+# shaded `reference`: it took 19 s per 256^2 image on the loaded 2-core VM, twice per run.
+set(pv_shaded standard preint preint-simple preint-exact preint-full preint-full/fixed:40,30 preint-full/go:20,60)
 set(pv_common --plugin ${pv_plugin} --raw ${pv_data} --dims 64,64,64 --tf ${pv_tf} --methods ${pv_methods})
 
 # One rank: every method, unshaded and shaded, against `tauview render` (--shade) of the same

@@ -8,7 +8,8 @@ pvbatch pv_render.py --plugin TauviewVolume.so --raw FILE --dims X,Y,Z --tf TF.j
 
 --shaded renders these methods again with the volume property's shading on (VTK's defaults:
 ambient 0.1, diffuse 0.7, specular 0.2, power 10), each with a headlight or, after a slash, a
-light as `tauview render --light` takes it (the representation's TauviewLight properties).
+light as `tauview render --light` takes it (the representation's TauviewLight properties), and
+after another slash `go:LO,HI`, gradient opacity (TauviewGradientOpacity*, `--gradient-opacity`).
 """
 import argparse
 import json
@@ -168,11 +169,16 @@ def main():
     rep.TauviewEmptySpaceSkipping = 0 if args.no_ess else 1
 
     failed = []
-    unshaded = {}
+    unshaded, shaded = {}, {}
     ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
     runs = [(m, None) for m in args.methods.split(",") if m]
-    runs += [(e.split("/")[0], e.split("/")[1] if "/" in e else "head") for e in args.shaded]
-    for method, light in runs:
+    for e in args.shaded:
+        parts = e.split("/")
+        go = [p[len("go:"):] for p in parts[1:] if p.startswith("go:")]
+        lights = [p for p in parts[1:] if not p.startswith("go:")]
+        runs.append((parts[0], lights[0] if lights else "head", go[0] if go else None))
+    runs = [r if len(r) == 3 else r + (None,) for r in runs]
+    for method, light, go in runs:
         rep.TauviewMethod = method
         name = method
         shade_args = []
@@ -188,6 +194,11 @@ def main():
             name = "%s_shade_%s" % (method, light.replace(":", "").replace(",", "_"))
             shade_args = ["--shade", "--ambient", "0.1", "--diffuse", "0.7", "--specular", "0.2",
                           "--specular-power", "10", "--light", light]
+            rep.TauviewGradientOpacity = 0 if go is None else 1
+            if go is not None:
+                rep.TauviewGradientOpacityRange = [float(v) for v in go.split(",")]
+                name += "_go" + go.replace(",", "_")
+                shade_args += ["--gradient-opacity", go]
         Render(view)
         out = "%s_%s.png" % (args.out, name)
         SaveScreenshot(out, view, ImageResolution=[args.size, args.size], TransparentBackground=0)
@@ -200,7 +211,15 @@ def main():
             failed.append("%s: %d non-black pixels (at most %d expected)" % (name, alpha_pixels, args.max_pixels))
         if light is None:
             unshaded[method] = img
-        elif method in unshaded:
+        elif go is None:
+            shaded[(method, light)] = img
+        if go is not None and (method, light) in shaded:
+            # Gradient opacity must have reached the image.
+            st = diff_stats(img, shaded[(method, light)])
+            print("  against shaded without gradient opacity: mean %.3f/255" % st[1])
+            if st[1] < 1.0:
+                failed.append("%s: mean %.3f/255 against no gradient opacity (not applied?)" % (name, st[1]))
+        elif light is not None and go is None and method in unshaded:
             # Shading must have reached the image: it differs from the unshaded one.
             st = diff_stats(img, unshaded[method])
             print("  against unshaded: mean %.3f/255" % st[1])

@@ -63,6 +63,17 @@
         <DoubleRangeDomain name="range" min="-90" max="90" />
         <Documentation>Fixed light: elevation in degrees (90: from +y).</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="TauviewGradientOpacity" command="SetTauviewGradientOpacity"
+        number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>With Shade on: scale each sample's opacity by its gradient magnitude,
+          0 at the range's low end, 1 from its high end.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="TauviewGradientOpacityRange" command="SetTauviewGradientOpacityRange"
+        number_of_elements="2" default_values="0 1">
+        <Documentation>Gradient magnitudes (data units per world unit) where the gradient
+          opacity ramp starts and reaches 1.</Documentation>
+      </DoubleVectorProperty>
     </RepresentationProxy>
 
     <Extension name="UniformGridRepresentation">
@@ -85,6 +96,8 @@
           <Property name="TauviewLight" />
           <Property name="TauviewLightAzimuth" />
           <Property name="TauviewLightElevation" />
+          <Property name="TauviewGradientOpacity" />
+          <Property name="TauviewGradientOpacityRange" />
         </ExposedProperties>
       </SubProxy>
     </Extension>

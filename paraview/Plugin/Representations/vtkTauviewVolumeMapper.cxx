@@ -205,8 +205,10 @@ tauview::TransferFunction SampleTf(vtkVolumeProperty* prop, const tauview::DataW
 }
 
 // tauview's lighting from the volume property's (component 0), held to the ranges tauview
-// accepts (coefficients [0, 10], power [1, 128]; ParaView's default power is 100).
-tauview::Shading ShadingFrom(vtkVolumeProperty* prop, int light, double azimuth, double elevation)
+// accepts (coefficients [0, 10], power [1, 128]; ParaView's default power is 100). Gradient
+// opacity needs finite 0 <= lo < hi, else it is off.
+tauview::Shading ShadingFrom(vtkVolumeProperty* prop, int light, double azimuth, double elevation,
+  bool gradientOpacity, const double range[2])
 {
   tauview::Shading s;
   s.on = prop->GetShade(0) != 0;
@@ -217,6 +219,10 @@ tauview::Shading ShadingFrom(vtkVolumeProperty* prop, int light, double azimuth,
   s.headlight = light == 0;
   s.light_azimuth = std::isfinite(azimuth) ? azimuth : 0.0;
   s.light_elevation = std::isfinite(elevation) ? elevation : 0.0;
+  s.gradient_opacity = gradientOpacity && std::isfinite(range[0]) && std::isfinite(range[1]) &&
+    range[0] >= 0 && range[1] > range[0];
+  s.gradient_lo = s.gradient_opacity ? range[0] : 0.0;
+  s.gradient_hi = s.gradient_opacity ? range[1] : 1.0;
   return s;
 }
 
@@ -348,7 +354,8 @@ void vtkTauviewVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       tfTime = std::max(tfTime, pwf->GetMTime());
     }
-    const tauview::Shading shading = ShadingFrom(prop, this->Light, this->LightAzimuth, this->LightElevation);
+    const tauview::Shading shading = ShadingFrom(
+      prop, this->Light, this->LightAzimuth, this->LightElevation, this->GradientOpacity, this->GradientOpacityRange);
     if (!in.HasScene || in.SceneTime != tfTime || in.SceneMethod != this->Method || in.SceneShade != shading.on ||
       in.SceneStep != this->SampleDistance || in.SceneThreshold != this->Threshold ||
       in.Window.lo != window.lo || in.Window.hi != window.hi)
@@ -525,5 +532,7 @@ void vtkTauviewVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n"
      << indent << "Threads: " << this->Threads << "\n"
      << indent << "Light: " << (this->Light ? "fixed" : "head") << " " << this->LightAzimuth << ", "
-     << this->LightElevation << "\n";
+     << this->LightElevation << "\n"
+     << indent << "GradientOpacity: " << this->GradientOpacity << " " << this->GradientOpacityRange[0] << ".."
+     << this->GradientOpacityRange[1] << "\n";
 }

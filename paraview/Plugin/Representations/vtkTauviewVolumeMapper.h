@@ -59,6 +59,13 @@ public:
   vtkGetMacro(LightAzimuth, double);
   vtkSetMacro(LightElevation, double);
   vtkGetMacro(LightElevation, double);
+  /// Gradient-magnitude opacity (tauview's --gradient-opacity LO,HI), with Shade on: each
+  /// sample's extinction scaled by clamp((|g| - lo) / (hi - lo), 0, 1), |g| in data units per
+  /// world unit. A linear ramp, not VTK's gradient opacity function: tauview has no table for it.
+  vtkSetMacro(GradientOpacity, bool);
+  vtkGetMacro(GradientOpacity, bool);
+  vtkSetVector2Macro(GradientOpacityRange, double);
+  vtkGetVector2Macro(GradientOpacityRange, double);
 
   /// This rank's own extent (without ghost planes) and the whole extent, in the input's index
   /// space. Not set (or whole empty): the input is the whole volume.
@@ -80,6 +87,8 @@ protected:
   int Light = 0;
   double LightAzimuth = 0.0;
   double LightElevation = 0.0;
+  bool GradientOpacity = false;
+  double GradientOpacityRange[2] = { 0.0, 1.0 };
   int OwnExtent[6] = { 0, -1, 0, -1, 0, -1 };
   int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
   double LastRenderMilliseconds = 0.0;

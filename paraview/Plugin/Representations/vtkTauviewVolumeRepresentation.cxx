@@ -81,6 +81,16 @@ void vtkTauviewVolumeRepresentation::SetTauviewLightElevation(double degrees)
   this->TauviewMapper->SetLightElevation(degrees);
 }
 
+void vtkTauviewVolumeRepresentation::SetTauviewGradientOpacity(bool on)
+{
+  this->TauviewMapper->SetGradientOpacity(on);
+}
+
+void vtkTauviewVolumeRepresentation::SetTauviewGradientOpacityRange(double lo, double hi)
+{
+  this->TauviewMapper->SetGradientOpacityRange(lo, hi);
+}
+
 int vtkTauviewVolumeRepresentation::RequestUpdateExtent(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {

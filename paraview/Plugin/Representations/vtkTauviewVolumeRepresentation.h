@@ -38,6 +38,8 @@ public:
   void SetTauviewLight(int light);  // 0 headlight, 1 fixed
   void SetTauviewLightAzimuth(double degrees);
   void SetTauviewLightElevation(double degrees);
+  void SetTauviewGradientOpacity(bool on);
+  void SetTauviewGradientOpacityRange(double lo, double hi);
   ///@}
 
 protected:
