@@ -34,10 +34,31 @@ struct Scene {
   // The continuous TF, read by `reference` (which does not use the tables) and threshold.
   TransferFunction tf;
   std::optional<double> threshold;
+  // What `tables` were baked from (bake_scene): a copy at another sample distance changes only
+  // bake.step.
+  BakeParams bake;
 };
 
-// Bakes tables (and the ESS map) for a method: preint-full gets its 2D table, shading (shade)
-// the first-moment table.
+// The tables a method needs, derived in this one place: preint-full gets its 2D table, shading
+// (shade) the first-moment table and, for preint-full, the back-weighted 2D table.
+BakeParams bake_params(Method method, double step, std::optional<double> threshold, DataWindow window,
+                       int table_size = 256, bool shade = false);
+
+// How long bake_scene's two steps took (the viewer shows them).
+struct SceneBuildTimes {
+  double bake_us = 0;  // bake_for: summed, point, colour-tau (and the 2D tables, the moments)
+  double ess_us = 0;   // classify_macrocells (0 when `ess` was passed in)
+};
+
+// The one bake + classify: every scene (render, bench, viewer, the render loop's coarse step)
+// is built here. Bakes `p`'s tables for the volume and classifies its macrocells against them,
+// unless `ess` is given: the ESS map depends only on which values are visible, not on the
+// sample distance, so a copy of a scene at another step reuses its map. Throws Error for
+// parameters bake() rejects.
+Scene bake_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf, const BakeParams& p,
+                 std::shared_ptr<const EmptySpaceMap> ess = nullptr, SceneBuildTimes* times = nullptr);
+
+// bake_scene(bake_params(...)), with the volume's default window when none is given.
 Scene make_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf,
                  Method method, double step, std::optional<double> threshold,
                  std::optional<DataWindow> window = std::nullopt, int table_size = 256, bool shade = false);
@@ -62,8 +83,15 @@ struct RenderOptions {
   // operations, so a lattice pixel is bit-identical to that pixel of the full render (progressive
   // refinement casts each ray once, ui/refinement.h). Stride 1 is the plain render.
   int lattice_stride = 1, lattice_x = 0, lattice_y = 0;
+  // A band of that compact image: its rows [lattice_row0, lattice_row0 + lattice_rows) only
+  // (lattice_rows = 0: to the bottom), into a frame of that many rows. Refinement renders the
+  // full-resolution pass as bands (stride 1): coherent rays, unlike a fine lattice's.
+  int lattice_row0 = 0, lattice_rows = 0;
   int lattice_width() const { return (width - lattice_x + lattice_stride - 1) / lattice_stride; }
-  int lattice_height() const { return (height - lattice_y + lattice_stride - 1) / lattice_stride; }
+  int lattice_height() const {
+    const int rest = (height - lattice_y + lattice_stride - 1) / lattice_stride - lattice_row0;
+    return lattice_rows > 0 && lattice_rows < rest ? lattice_rows : rest;
+  }
   // One piece of a larger volume (distributed rendering, docs/paraview.md); boxes in world units
   // of this render (the piece's own box centred on the origin). Samples sit at t_enter + k d from
   // the ray's entry into `whole` (every piece of a ray samples the same positions), and this

@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # mpi_test.sh N MPIRUN PVBATCH SCRIPT ARGS...: runs SCRIPT on N pvbatch ranks under Xvfb and
 # checks, besides its image checks, that the log shows ordered compositing on and N different
-# piece extents (the mapper's TAUVIEW_PARAVIEW_LOG lines). --force-offscreen-rendering: without
-# it 4 ranks on one Xvfb found "remote rendering not available" and hung in a barrier.
+# piece extents (the mapper's TAUVIEW_PARAVIEW_LOG lines). --force-offscreen-rendering: no
+# window is mapped on the shared Xvfb (started with -noreset, see xvfb.sh for the start-up
+# failures that caused).
 set -uo pipefail
 n=$1 mpirun=$2 pvbatch=$3
 shift 3
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
-# Oversubscribed pvbatch ranks on this 2-core VM now and then hang in a barrier at start-up
-# ("remote rendering not available"): a run that has not finished in 150 s is killed and tried
-# once more, so such a hang costs a retry, while a wrong image still fails at once.
+# A safety net only (the start-up hang's cause, Xvfb's reset, is gone): a run that has not
+# finished in 150 s is killed and tried once more, while a wrong image still fails at once.
 for attempt in 1 2; do
   TAUVIEW_PARAVIEW_LOG=1 PARAVIEW_LOG_RENDERING_VERBOSITY=INFO timeout -k 10 150 \
     "$(dirname "$0")/xvfb.sh" "$mpirun" --allow-run-as-root --oversubscribe -np "$n" "$pvbatch" \
@@ -31,6 +31,14 @@ if [ "$ordered" -eq 0 ]; then echo "mpi_test: ordered compositing was not on"; f
 # must report an empty piece (and the run must still pass).
 expect=${TAUVIEW_EXPECT_EXTENTS:-$n}
 if [ "$(echo "$extents" | grep -c extent)" -ne "$expect" ]; then echo "mpi_test: expected $expect different extents"; fail=1; fi
+# TAUVIEW_EXPECT_PLANES=K: K different one-plane pieces must be reported.
+if [ -n "${TAUVIEW_EXPECT_PLANES:-}" ]; then
+  planes=$(grep -o "tauview: one-plane piece ([^)]*)" "$log" | sort -u)
+  echo "$planes"
+  if [ "$(echo "$planes" | grep -c one-plane)" -ne "$TAUVIEW_EXPECT_PLANES" ]; then
+    echo "mpi_test: expected $TAUVIEW_EXPECT_PLANES different one-plane pieces"; fail=1
+  fi
+fi
 if [ "${TAUVIEW_EXPECT_EMPTY:-0}" = "1" ]; then
   if grep -q "tauview: empty piece" "$log"; then grep -m1 "tauview: empty piece" "$log"
   else echo "mpi_test: no rank reported an empty piece"; fail=1; fi
