@@ -21,6 +21,8 @@ def main():
     p.add_argument("--frames", type=int, default=8)
     p.add_argument("--step", type=float, default=1.0)
     p.add_argument("--threads", type=int, default=0, help="tauview threads per rank (0: all cores)")
+    p.add_argument("--shade", action="store_true",
+                   help="the volume property's Shade on (VTK's 0.1, 0.7, 0.2, 10, headlight) for both mappers")
     args = p.parse_args()
     LoadPlugin(args.plugin, ns=globals())
     nx, ny, nz = (int(v) for v in args.dims.split(","))
@@ -45,6 +47,11 @@ def main():
     pwf = GetOpacityTransferFunction("ImageFile")
     pwf.Points = [v for s, a in tf["opacity"] for v in (s, a, 0.5, 0.0)]
     rep.ScalarOpacityUnitDistance = unit
+    if args.shade:
+        # On the shared volume property: ParaView's CPU mapper and tauview's read the same values.
+        rep.Shade = 1
+        rep.Ambient, rep.Diffuse, rep.Specular, rep.SpecularPower = 0.1, 0.7, 0.2, 10.0
+    shaded = " shaded" if args.shade else ""
     c = [(nx - 1) / 2.0, (ny - 1) / 2.0, (nz - 1) / 2.0]
     radius = 0.5 * math.sqrt((nx - 1) ** 2 + (ny - 1) ** 2 + (nz - 1) ** 2)
     dist = radius / math.sin(math.radians(15))
@@ -75,10 +82,10 @@ def main():
     rep.TauviewMethod = "preint"
     rep.TauviewSampleDistance = args.step
     rep.TauviewThreads = args.threads
-    tau = run("tauview preint d=%g" % args.step)
+    tau = run("tauview preint d=%g%s" % (args.step, shaded))
     rep.Representation = "Volume"
     rep.VolumeRenderingMode = "Ray Cast Only"  # vtkFixedPointVolumeRayCastMapper, the CPU one
-    pv = run("ParaView CPU ray cast (its default d)")
+    pv = run("ParaView CPU ray cast (its default d)%s" % shaded)
     print("BENCH speed-up %.1fx" % (pv / tau))
 
 

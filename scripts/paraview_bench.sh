@@ -5,6 +5,7 @@
 # tree, default build/release). Prints per-rank render times (TAUVIEW_PARAVIEW_LOG) so that the
 # compositing share of a frame can be read off. Each rank renders with nproc / ranks threads (at
 # least 1), so ranks do not oversubscribe the cores. Speed is measured here, never asserted.
+# --shade (passed on to paraview_bench.py): both mappers shaded, from the same volume property.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
