@@ -8,10 +8,13 @@
 #define GL_GLEXT_PROTOTYPES
 #include <GL/osmesa.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 
 #include "frame_display.h"
+#include "frame_pool.h"
 #include "io/image_io.h"
 #include "render.h"
 
@@ -113,4 +116,53 @@ TEST_F(OsMesa, RenderedFrameMatchesTheCpuComposite) {
   int lit = 0;
   for (size_t i = 0; i < size_t(96 * 64); ++i) lit += expected.pixels[i * 3] > 60;
   EXPECT_GT(lit, 100);
+}
+
+TEST_F(OsMesa, EightBitCopyMatchesTheCpuCompositeWithinTwoSteps) {
+  // The viewer's path: the render loop's 8-bit copy (to_rgba8) uploaded as GL_UNSIGNED_BYTE.
+  // Tolerance 2/255: the copy's rounding (half a step of colour, and of opacity times the
+  // background) comes before the composite's own rounding.
+  ui::FrameDisplay d;
+  ASSERT_EQ(d.init(), "");
+  auto pv = std::make_shared<PreparedVolume>(make_builtin("nested-spheres"));
+  Scene scene = make_scene(pv, default_tf(pv->volume()), Method::preint, 0.5, std::nullopt);
+  OrbitParams orbit;
+  orbit.azimuth_deg = 50, orbit.elevation_deg = -10, orbit.pan_y = 0.15;
+  RenderOptions o;
+  o.width = 80, o.height = 56;
+  Frame f;
+  render_frame(scene, orbit_camera(orbit, pv->volume().bounding_radius()), o, f);
+  const std::array<float, 3> bg{0.6f, 0.3f, 0.1f};
+  d.show(f, bg);  // the float path first: the source texture changes format in between
+  ui::Frame8 f8;
+  ui::to_rgba8(f, f8);
+  d.show(f8, bg);
+  ASSERT_EQ(d.width(), 80);
+  const auto px = d.read_back();
+  const Image8 expected = to_8bit(composite(f, bg));
+  int worst = 0;
+  for (size_t i = 0; i < size_t(80 * 56); ++i)
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(px[i * 4 + c]) - int(expected.pixels[i * 3 + c])));
+  if (worst > 2) save_failure("display_eight_bit", expected, px, 80, 56);
+  EXPECT_LE(worst, 2) << "max channel difference in 1/255 steps";
+  int lit = 0, mixed = 0;  // not trivially uniform, and translucent pixels blend the background
+  for (size_t i = 0; i < size_t(80 * 56); ++i) {
+    lit += expected.pixels[i * 3] > 160;
+    mixed += f.rgba[i * 4 + 3] > 0.1f && f.rgba[i * 4 + 3] < 0.9f;
+  }
+  EXPECT_GT(lit, 100);
+  EXPECT_GT(mixed, 20);
+}
+
+TEST(Frame8, ToRgba8RoundsAndClamps) {
+  Frame f;
+  f.resize(2, 1);
+  const float v[8] = {0.0f, 1.0f, 0.5f, 1.0f / 255 * 0.49f, -0.25f, 1.75f, std::nanf(""), 254.5f / 255};
+  std::copy(v, v + 8, f.rgba.begin());
+  ui::Frame8 out;
+  ui::to_rgba8(f, out);
+  ASSERT_EQ(out.width, 2);
+  ASSERT_EQ(out.height, 1);
+  const uint8_t want[8] = {0, 255, 128, 0, 0, 255, 0, 255};
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(out.rgba[size_t(i)], want[i]) << i << ": " << v[i];
 }

@@ -184,6 +184,12 @@ TEST(RenderLoop, RefinementEndsBitIdenticalToAFullRenderAndNeverGetsWorse) {
       ASSERT_TRUE(f.error.empty()) << f.error;
       ASSERT_NE(f.pass, Pass::interactive);
       EXPECT_EQ(f.tag, 5u);
+      // The display's 8-bit copy is of this very image.
+      ASSERT_TRUE(f.frame8);
+      Frame8 want;
+      to_rgba8(*f.frame, want);
+      EXPECT_EQ(f.frame8->width, f.frame->width);
+      EXPECT_TRUE(f.frame8->rgba == want.rgba);
       const size_t exact = exact_pixels(*f.frame, ref);
       EXPECT_GE(exact, last_exact) << "a refinement image lost exact pixels";
       EXPECT_GE(f.exact_fraction, last_fraction);

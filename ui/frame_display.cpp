@@ -58,13 +58,15 @@ std::string FrameDisplay::init() {
   return "";
 }
 
-void FrameDisplay::resize(int w, int h) {
-  if (w == width_ && h == height_ && source_) return;
+void FrameDisplay::resize(int w, int h, bool bytes) {
+  if (w == width_ && h == height_ && source_ && bytes == source_bytes_) return;
   if (!source_) gl::GenTextures(1, &source_);
   if (!target_) gl::GenTextures(1, &target_);
   if (!fbo_) gl::GenFramebuffers(1, &fbo_);
   gl::BindTexture(GL_TEXTURE_2D, source_);
-  gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+  if (bytes) gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  else gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+  source_bytes_ = bytes;
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   gl::BindTexture(GL_TEXTURE_2D, target_);
@@ -96,8 +98,16 @@ void FrameDisplay::set_smooth(bool smooth) {
 }
 
 void FrameDisplay::show(const Frame& frame, std::array<float, 3> bg) {
-  if (frame.width <= 0 || frame.height <= 0 || !program_) return;
-  resize(frame.width, frame.height);
+  draw(frame.width, frame.height, GL_FLOAT, frame.rgba.data(), bg);
+}
+
+void FrameDisplay::show(const Frame8& frame, std::array<float, 3> bg) {
+  draw(frame.width, frame.height, GL_UNSIGNED_BYTE, frame.rgba.data(), bg);
+}
+
+void FrameDisplay::draw(int w, int h, GLenum type, const void* pixels, std::array<float, 3> bg) {
+  if (w <= 0 || h <= 0 || !program_) return;
+  resize(w, h, type == GL_UNSIGNED_BYTE);
   GLint prev_fbo = 0, prev_program = 0, prev_tex = 0, prev_vao = 0, vp[4] = {};
   gl::GetIntegerv(GL_FRAMEBUFFER_BINDING, &prev_fbo);
   gl::GetIntegerv(GL_CURRENT_PROGRAM, &prev_program);
@@ -109,9 +119,9 @@ void FrameDisplay::show(const Frame& frame, std::array<float, 3> bg) {
   gl::BindTexture(GL_TEXTURE_2D, source_);
   gl::PixelStorei(GL_UNPACK_ALIGNMENT, 4);
   gl::PixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-  gl::TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, frame.width, frame.height, GL_RGBA, GL_FLOAT, frame.rgba.data());
+  gl::TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, type, pixels);
   gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  gl::Viewport(0, 0, frame.width, frame.height);
+  gl::Viewport(0, 0, w, h);
   gl::Disable(GL_BLEND);
   gl::Disable(GL_SCISSOR_TEST);
   gl::Disable(GL_DEPTH_TEST);

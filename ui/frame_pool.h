@@ -2,8 +2,14 @@
 // allocating (and zero-filling) a new one; publishing hands out shared const references, and a
 // frame returns to the pool when its last reference is dropped, on whichever thread drops it.
 // The pool's mutex orders the reader's last use before the next render into the same buffer.
+//
+// Also the 8-bit copy of a frame that the display uploads (Frame8, to_rgba8): converted on the
+// render loop's thread, so the UI thread uploads a quarter of the bytes and converts nothing
+// (under llvmpipe the UI shares the two cores with the renderer).
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -12,11 +18,35 @@
 
 namespace tauview::ui {
 
-class FramePool {
+// Premultiplied colour and opacity in 8 bits per channel, row 0 at the top (as Frame).
+struct Frame8 {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba;
+  void reshape(int w, int h) {
+    width = w, height = h;
+    rgba.resize(size_t(w) * size_t(h) * 4);
+  }
+};
+
+// Each channel clamped to [0, 1] and rounded to the nearest of 0..255 (NaN gives 0).
+inline void to_rgba8(const Frame& f, Frame8& out) {
+  out.reshape(f.width, f.height);
+  const float* src = f.rgba.data();
+  uint8_t* dst = out.rgba.data();
+  const size_t n = f.rgba.size();
+  for (size_t i = 0; i < n; ++i) {
+    const float v = src[i] * 255.0f + 0.5f;
+    // (a NaN fails both comparisons: 0)
+    dst[i] = v >= 255.0f ? uint8_t(255) : v > 0.0f ? uint8_t(v) : uint8_t(0);
+  }
+}
+
+template <class T>
+class BufferPool {
  public:
-  // A frame of w x h (contents unspecified) that returns to the pool when released.
-  std::shared_ptr<Frame> acquire(int w, int h) {
-    std::unique_ptr<Frame> f;
+  // A buffer of w x h (contents unspecified) that returns to the pool when released.
+  std::shared_ptr<T> acquire(int w, int h) {
+    std::unique_ptr<T> f;
     {
       std::lock_guard<std::mutex> lock(state_->mutex);
       if (!state_->free.empty()) {
@@ -24,12 +54,12 @@ class FramePool {
         state_->free.pop_back();
       }
     }
-    if (!f) f = std::make_unique<Frame>();
+    if (!f) f = std::make_unique<T>();
     f->reshape(w, h);
     // The deleter holds the pool's state, so frames outliving the pool are simply freed.
     std::shared_ptr<State> st = state_;
-    return std::shared_ptr<Frame>(f.release(), [st](Frame* p) {
-      std::unique_ptr<Frame> owned(p);
+    return std::shared_ptr<T>(f.release(), [st](T* p) {
+      std::unique_ptr<T> owned(p);
       std::lock_guard<std::mutex> lock(st->mutex);
       if (st->free.size() < kKeep) st->free.push_back(std::move(owned));
     });
@@ -43,9 +73,12 @@ class FramePool {
   static constexpr size_t kKeep = 6;  // published + in flight + refinement image + spares
   struct State {
     std::mutex mutex;
-    std::vector<std::unique_ptr<Frame>> free;
+    std::vector<std::unique_ptr<T>> free;
   };
   std::shared_ptr<State> state_ = std::make_shared<State>();
 };
+
+using FramePool = BufferPool<Frame>;
+using Frame8Pool = BufferPool<Frame8>;
 
 }  // namespace tauview::ui

@@ -8,7 +8,6 @@
 #include <cmath>
 
 #include "error.h"
-#include "frame_pool.h"
 #include "refinement.h"
 
 namespace tauview::ui {
@@ -141,7 +140,7 @@ void RenderLoop::publish(DisplayFrame f, bool final_for_view, uint64_t version) 
     cancelled_since_publish_ = 0;
     cancel_ms_ = -1;
     f.serial = published_.serial + 1;
-    if (!f.frame) f.frame = published_.frame;  // an error keeps the last image
+    if (!f.frame) f.frame = published_.frame, f.frame8 = published_.frame8;  // an error keeps the last image
     published_ = std::move(f);
     if (final_for_view) final_version_ = version;
   }
@@ -164,6 +163,7 @@ struct RenderLoop::Worker {
   std::unique_ptr<Renderer> renderer;
   int renderer_threads = -1;
   FramePool pool;
+  Frame8Pool pool8;
   FrameGovernor governor;
   CostModel lattice_cost;         // base-grid chunks (their rays are spread out: a cost of their own)
   CostModel band_cost;            // full-resolution bands, in RefineImage::row_work() units
@@ -209,6 +209,15 @@ struct RenderLoop::Worker {
   }
 
   void interactive(const ViewState& v, uint64_t version, double input_t, uint64_t release_gen);
+  // Publishes with the frame's 8-bit copy (the display uploads that).
+  void send(DisplayFrame f, bool final_for_view, uint64_t version) {
+    if (f.frame) {
+      std::shared_ptr<Frame8> f8 = pool8.acquire(f.frame->width, f.frame->height);
+      to_rgba8(*f.frame, *f8);
+      f.frame8 = std::move(f8);
+    }
+    loop.publish(std::move(f), final_for_view, version);
+  }
   void refine(const ViewState& v, uint64_t version, uint64_t gen, double input_t);
 };
 
@@ -308,7 +317,7 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
   interactive_view = v;
   interactive_full = out.error.empty() && w == fw && h == fh && choice.step_factor <= 1;
   shown_scale = choice.scale, shown_interactive = true;
-  loop.publish(std::move(out), false, version);
+  send(std::move(out), false, version);
 }
 
 // [SECTION] Progressive refinement
@@ -324,7 +333,7 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
     out.frame = interactive_frame;
     out.step = v.scene->tables->step;
     out.stats.isa = Isa::scalar;
-    loop.publish(std::move(out), true, version);
+    send(std::move(out), true, version);
     shown_interactive = false, shown_scale = 1;
     return;
   }
@@ -438,7 +447,7 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       f.frame = std::move(shown);
       f.exact_fraction = image.exact_fraction();
       f.render_ms = ms_since(t_start);
-      loop.publish(std::move(f), false, version);
+      send(std::move(f), false, version);
       shown_interactive = false, shown_scale = 1.0 / stride;
       last_shown = ms_since(t_start), shown_stride = stride;
     }
@@ -450,7 +459,7 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
   out.pass = Pass::final;
   out.exact_fraction = 1;
   shown_interactive = false, shown_scale = 1;
-  loop.publish(std::move(out), true, version);
+  send(std::move(out), true, version);
 }
 
 }  // namespace tauview::ui

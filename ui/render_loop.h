@@ -39,6 +39,7 @@
 #include <thread>
 
 #include "frame_governor.h"
+#include "frame_pool.h"
 #include "render.h"
 
 namespace tauview::ui {
@@ -67,6 +68,7 @@ struct DisplayFrame {
   // The whole view at frame->width x frame->height (the display stretches it to the view):
   // interactive frames are scale x the full-quality size, refinement frames are full size.
   std::shared_ptr<const Frame> frame;  // null until the first frame
+  std::shared_ptr<const Frame8> frame8;  // the same image in 8 bits (to_rgba8), for the display
   Pass pass = Pass::final;
   double scale = 1;            // per axis, of the full-quality size (refine: 1)
   double step = 0;             // the sample distance rendered (world units)

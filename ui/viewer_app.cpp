@@ -321,14 +321,22 @@ void ViewerWindow::frame() {
   // or the view is held); a new frame is uploaded.
   c.set_widget_held(ImGui::IsAnyItemActive());
   c.update();
-  if (c.take_display_change()) {
-    display_->show(*c.shown().frame, c.background());
+  const bool display_changed = c.take_display_change();
+  if (display_changed) {
+    if (c.shown().frame8) display_->show(*c.shown().frame8, c.background());
+    else display_->show(*c.shown().frame, c.background());
     // One texel per pixel needs no filtering (llvmpipe's cheapest path); a reduced frame is
     // magnified smoothly.
     display_->set_smooth(c.shown().frame->width != c.view_width() || c.shown().frame->height != c.view_height());
   }
 
   ImGui::Render();
+  // While the view is dragged, the pointer's moves wake the UI up to 60 times a second, but only
+  // a new rendered frame changes what the window shows: a UI frame drawn without one cost the
+  // renderer's cores llvmpipe's rasterising for nothing (measured under Xvfb: during a drag the
+  // UI thread used 2x the CPU of the render threads). The input is still taken (the ImGui frame
+  // above); only the GL draw and the swap are skipped.
+  if (c.dragging() && !display_changed && !cfg_.screenshot) return;
   int fbw = 0, fbh = 0;
   glfwGetFramebufferSize(window_, &fbw, &fbh);
   gl::Viewport(0, 0, fbw, fbh);
