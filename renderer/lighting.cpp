@@ -90,6 +90,7 @@ LightSetup make_light_setup(const Shading& s, const Camera& cam) {
   LightSetup L;
   for (int a = 0; a < 3; ++a) L.l[a] = float(l[a]), L.h[a] = float(h[a]);
   L.ka = float(s.ambient), L.kd = float(s.diffuse), L.ks = float(s.specular), L.p = float(s.specular_power);
+  L.p_int = s.specular_power == std::round(s.specular_power) ? int(s.specular_power) : 0;
   L.go = s.gradient_opacity;
   if (L.go) L.go_lo = float(s.gradient_lo), L.go_inv = float(1.0 / (s.gradient_hi - s.gradient_lo));
   return L;

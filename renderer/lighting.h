@@ -59,6 +59,7 @@ void validate(const Shading& s);
 struct LightSetup {
   float l[3] = {0, 0, 1}, h[3] = {0, 0, 1};
   float ka = 0.1f, kd = 0.7f, ks = 0.2f, p = 10;
+  int p_int = 10;  // p when it is a whole number (then x^p by pow_int), else 0
   // Gradient opacity (Shading::gradient_opacity): f = clamp((|g| - go_lo) go_inv, 0, 1).
   bool go = false;
   float go_lo = 0, go_inv = 1;
@@ -107,6 +108,19 @@ inline float log2_pos(float x) {
 // x^p for x in [0, 1], p >= 1: exactly 0 below 2^-126 (no denormals, no log of zero).
 inline float pow01(float x, float p) { return x < 1.17549435e-38f ? 0.0f : exp2_neg(p * log2_pos(x)); }
 
+// x^p for a whole p >= 1 by binary powering: the factors x^(2^k) of p's set bits, lowest
+// first. Exact but for float rounding, and a few multiplications instead of pow01's log and
+// exponential polynomials. The SIMD kernels' pow_int_v() multiplies in the same order.
+inline float pow_int(float x, int p) {
+  float r = 1.0f, b = x;
+  for (;;) {
+    if (p & 1) r = r * b;
+    p >>= 1;
+    if (!p) return r;
+    b = b * b;
+  }
+}
+
 // Below this |g|^2 (gradient in stored units: snorm8 x 127, snorm16 x 32767, or data units for
 // the fallback) a sample counts as having no gradient.
 inline constexpr float kMinGradient2 = 1e-12f;
@@ -123,7 +137,7 @@ inline void light_sample(const LightSetup& L, const float g[3], float& D, float&
   const float nl = std::abs(((g[0] * L.l[0] + g[1] * L.l[1]) + g[2] * L.l[2]) * inv);
   const float nh = std::min(std::abs(((g[0] * L.h[0] + g[1] * L.h[1]) + g[2] * L.h[2]) * inv), 1.0f);
   D = L.ka + L.kd * nl;
-  S = L.ks * pow01(nh, L.p);
+  S = L.ks * (L.p_int ? pow_int(nh, L.p_int) : pow01(nh, L.p));
 }
 
 // Gradient opacity's factor of a sample whose gradient magnitude is mag.

@@ -11,9 +11,6 @@
 
 enum class GStore { g8, g16 };  // PreparedVolume::shaded8 / shaded16
 
-// The two's-complement value of an unsigned field of `bits` bits held as a float.
-inline F signed_field(F u, float half, float full) { return u - sel(u >= fset(half), fset(full), fset(0.0f)); }
-
 template <GStore S>
 __attribute__((noinline)) void sample_grad_v(const Consts& k, F x, F y, F z, F& s, F g[3]) {
   I ix, iy, iz;
@@ -24,23 +21,29 @@ __attribute__((noinline)) void sample_grad_v(const Consts& k, F x, F y, F z, F& 
   const I off[8] = {base,        base + one,        base + k.sy,        base + k.sy + one,
                     base + k.sz, base + k.sz + one, base + k.sz + k.sy, base + k.sz + k.sy + one};
   F v[8], q[3][8];
+  I words[8];
+  if constexpr (S == GStore::g8) {
+    // The corners (x, x + 1) of each of the four rows as one 64-bit load per lane: half the
+    // gathered elements of a 32-bit gather per corner.
+    for (int r = 0; r < 4; ++r) gather_pairs32(static_cast<const uint32_t*>(k.data), off[2 * r], words[2 * r], words[2 * r + 1]);
+  }
   for (int c = 0; c < 8; ++c) {
     if constexpr (S == GStore::g8) {
-      // One 32-bit gather per corner: value, then the gradient's x, y, z as snorm8.
-      const I ff = iset(0xFF);
-      const I w = gather32<4>(k.data, off[c]);
-      v[c] = to_f(w & ff);
-      q[0][c] = signed_field(to_f(srl<8>(w) & ff), 128.0f, 256.0f);
-      q[1][c] = signed_field(to_f(srl<16>(w) & ff), 128.0f, 256.0f);
-      q[2][c] = signed_field(to_f(srl<24>(w)), 128.0f, 256.0f);
+      // Per corner: value, then the gradient's x, y, z as snorm8, each sign-extended by moving
+      // it to the top byte and shifting it back arithmetically.
+      const I w = words[c];
+      v[c] = to_f(w & iset(0xFF));
+      q[0][c] = to_f(sra<24>(sll<16>(w)));
+      q[1][c] = to_f(sra<24>(sll<8>(w)));
+      q[2][c] = to_f(sra<24>(w));
     } else {
       const I mask = iset(0xFFFF);
       I lo, hi;
       gather64(static_cast<const uint64_t*>(k.data), off[c], lo, hi);
       v[c] = to_f(lo & mask);
-      q[0][c] = signed_field(to_f(srl<16>(lo)), 32768.0f, 65536.0f);
-      q[1][c] = signed_field(to_f(hi & mask), 32768.0f, 65536.0f);
-      q[2][c] = signed_field(to_f(srl<16>(hi)), 32768.0f, 65536.0f);
+      q[0][c] = to_f(sra<16>(lo));
+      q[1][c] = to_f(sra<16>(sll<16>(hi)));
+      q[2][c] = to_f(sra<16>(hi));
     }
   }
   auto tri = [&](const F* c) {
@@ -58,12 +61,14 @@ __attribute__((noinline)) void sample_grad_v(const Consts& k, F x, F y, F z, F& 
 
 struct LightV {
   F l[3], h[3], ka, kd, ks, p;
+  int p_int;
 };
 
 inline LightV make_light_v(const LightSetup& L) {
   LightV v;
   for (int a = 0; a < 3; ++a) v.l[a] = fset(L.l[a]), v.h[a] = fset(L.h[a]);
   v.ka = fset(L.ka), v.kd = fset(L.kd), v.ks = fset(L.ks), v.p = fset(L.p);
+  v.p_int = L.p_int;
   return v;
 }
 
@@ -100,6 +105,17 @@ inline F log2_pos_v(F x) {
   return to_f(e) + fset(2.0f * 1.44269504088896341f) * (t * s);
 }
 
+// lighting.h pow_int().
+inline F pow_int_v(F x, int p) {
+  F r = fset(1.0f), b = x;
+  for (;;) {
+    if (p & 1) r = r * b;
+    p >>= 1;
+    if (!p) return r;
+    b = b * b;
+  }
+}
+
 // lighting.h light_sample().
 inline void light_v(const LightV& L, const F g[3], F& D, F& S) {
   const F one = fset(1.0f);
@@ -110,13 +126,15 @@ inline void light_v(const LightV& L, const F g[3], F& D, F& S) {
   const F nh = vmin(vabs(((g[0] * L.h[0] + g[1] * L.h[1]) + g[2] * L.h[2]) * inv), one);
   D = sel(has, L.ka + L.kd * nl, L.ka);
   // pow01(): exactly 0 below the smallest normal float.
-  const F pw = sel(nh < fset(1.17549435e-38f), fset(0.0f), exp2_neg_v(L.p * log2_pos_v(nh)));
+  const F pw = L.p_int ? pow_int_v(nh, L.p_int)
+                       : sel(nh < fset(1.17549435e-38f), fset(0.0f), exp2_neg_v(L.p * log2_pos_v(nh)));
   S = sel(has, L.ks * pw, fset(0.0f));
 }
 
 // A lit sample: value, gradient (for constant lighting) and lighting.
 struct LitV {
-  F s, g[3], D, S;
+  F s, g[3];
+  F D = fset(0.0f), S = fset(0.0f);  // set by light_v() only when a classified segment needs them
 };
 
 // [SECTION] Shaded packet loop
@@ -173,48 +191,53 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
         const I kend = iload(ps.k1);
         I kk = iload(ps.k0);
         M act = from_bits(live);
-        auto lit_at = [&](F x, F y, F z, LitV& o) {
-          sample_grad_v<S>(k, x, y, z, o.s, o.g);
-          light_v(L, o.g, o.D, o.S);
-        };
-        auto lit_k = [&](I ki, LitV& o) {
+        // Samples are lit (light_v) only when a segment they end is classified: most samples
+        // of a frame lie in segments the threshold skips, and their lighting would be unused.
+        auto sample_at = [&](F x, F y, F z, LitV& o) { sample_grad_v<S>(k, x, y, z, o.s, o.g); };
+        auto sample_k = [&](I ki, LitV& o) {
           const F t = vt0 + to_f(ki) * step;
-          lit_at(vox + t * vdx, voy + t * vdy, voz + t * vdz, o);
+          sample_at(vox + t * vdx, voy + t * vdy, voz + t * vdz, o);
         };
+        auto light = [&](LitV& o) { light_v(L, o.g, o.D, o.S); };
         auto composite = [&](M m, F er, F eg, F eb, F ea) {
           cr = sel(m, cr + trans * er, cr);
           cg = sel(m, cg + trans * eg, cg);
           cb = sel(m, cb + trans * eb, cb);
           trans = sel(m, trans * (one - ea), trans);
         };
-        // The segment's end lighting: per sample (interpolated), or from the gradient sum.
-        auto ends = [&](const LitV& f, const LitV& b, F& Df, F& Db, F& Sf, F& Sb) {
+        // The segment's end lighting: per sample (interpolated; f is lit unless f_lit, b is
+        // lit here), or from the gradient sum.
+        auto ends = [&](LitV& f, bool f_lit, LitV& b, F& Df, F& Db, F& Sf, F& Sb) {
           if (constant) {
             const F g[3] = {f.g[0] + b.g[0], f.g[1] + b.g[1], f.g[2] + b.g[2]};
             light_v(L, g, Df, Sf);
             Db = Df, Sb = Sf;
           } else {
+            if (!f_lit) light(f);
+            light(b);
             Df = f.D, Db = b.D, Sf = f.S, Sb = b.S;
           }
         };
         LitV prev, cur, next;
-        lit_k(kk, prev);
+        sample_k(kk, prev);
         samples += unsigned(__builtin_popcount(live));
         SummedRead rp;  // summed-table read of prev.s, when prev_read
         F mp[4];        // its moment-table read
         bool prev_read = false;
-        lit_k(kk + ione, next);  // pipelined by one sample, as the unshaded loop
+        bool prev_lit = false;  // prev.D, prev.S hold its lighting (on every lane still active)
+        sample_k(kk + ione, next);  // pipelined by one sample, as the unshaded loop
         for (;;) {
           kk = kk + ione;
           act = act & (kk <= kend);
           if (!any(act)) break;
           cur = next;
-          lit_k(kk + ione, next);
+          sample_k(kk + ione, next);
           samples += unsigned(__builtin_popcount(bits(act)));
           const F s = cur.s;
           if constexpr (Mth == Method::standard) {
             const M m = act & (s >= thr);
             if (any(m)) {
+              light(cur);
               F e[4];
               table_lerp_v(kt.point, size2, s, e);
               composite(m, e[0] * cur.D + e[3] * cur.S, e[1] * cur.D + e[3] * cur.S, e[2] * cur.D + e[3] * cur.S,
@@ -225,7 +248,8 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
             const M m = act & (smax >= thr);
             if (any(m)) {
               F Df, Db, Sf, Sb;
-              ends(prev, cur, Df, Db, Sf, Sb);
+              ends(prev, prev_lit, cur, Df, Db, Sf, Sb);
+              prev_lit = !constant;
               if constexpr (Mth == Method::preint_full) {
                 I i = imin(trunc_i(prev.s), size2), j = imin(trunc_i(s), size2);
                 F fi = prev.s - to_f(i), fj = s - to_f(j);
@@ -268,12 +292,12 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
                 composite(m, o[0], o[1], o[2], alpha);
               }
             } else {
-              prev_read = false;
+              prev_read = false, prev_lit = false;
             }
           }
           prev.s = sel(act, cur.s, prev.s);
           for (int a = 0; a < 3; ++a) prev.g[a] = sel(act, cur.g[a], prev.g[a]);
-          prev.D = sel(act, cur.D, prev.D), prev.S = sel(act, cur.S, prev.S);
+          if (prev_lit) prev.D = sel(act, cur.D, prev.D), prev.S = sel(act, cur.S, prev.S);
           act = andnot(trans < ert, act);
         }
         {
@@ -284,11 +308,12 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
           if (any(tm)) {
             const F tt = fload(ps.t_tail);
             LitV b;
-            lit_at(vox + tt * vdx, voy + tt * vdy, voz + tt * vdz, b);
+            sample_at(vox + tt * vdx, voy + tt * vdy, voz + tt * vdz, b);
             samples += unsigned(__builtin_popcount(bits(tm)));
             if constexpr (Mth == Method::standard) {
               const M m = tm & (b.s >= thr);
               if (any(m)) {
+                light(b);
                 F ct[4];
                 table_lerp_v(kt.color_tau, size2, b.s, ct);
                 const F alpha = one_minus_exp_neg_v(ct[3] * tail);
@@ -307,7 +332,7 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
                 preint_pair_v(r0, r1, prev.s, b.s, size2, A);
                 const F alpha = segment_alpha_v<Mth>(A[3] * tail);
                 F Df, Db, Sf, Sb;
-                ends(prev, b, Df, Db, Sf, Sb);
+                ends(prev, false, b, Df, Db, Sf, Sb);  // prev's lanes may have stopped before its lighting
                 F o[3];
                 lit_preint_v(A, m0, m1, prev.s, b.s, alpha, Df, Db, Sf, Sb, &tail, o);
                 composite(m, o[0], o[1], o[2], alpha);

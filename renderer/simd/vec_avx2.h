@@ -28,6 +28,8 @@ inline I operator*(I a, I b) { return {_mm256_mullo_epi32(a.v, b.v)}; }
 inline I operator&(I a, I b) { return {_mm256_and_si256(a.v, b.v)}; }
 inline I imin(I a, I b) { return {_mm256_min_epi32(a.v, b.v)}; }
 template <int n> inline I srl(I a) { return {_mm256_srli_epi32(a.v, n)}; }
+template <int n> inline I sra(I a) { return {_mm256_srai_epi32(a.v, n)}; }
+template <int n> inline I sll(I a) { return {_mm256_slli_epi32(a.v, n)}; }
 inline F to_f(I a) { return {_mm256_cvtepi32_ps(a.v)}; }
 inline I trunc_i(F a) { return {_mm256_cvttps_epi32(a.v)}; }
 inline I as_i(F a) { return {_mm256_castps_si256(a.v)}; }
@@ -68,6 +70,25 @@ inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) {
   __m256i b = _mm256_i32gather_epi64(q, _mm256_extracti128_si256(idx.v, 1), 8);
   const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
   a = _mm256_permutevar8x32_epi32(a, split);  // [lo of lanes 0-3 | hi of lanes 0-3]
+  b = _mm256_permutevar8x32_epi32(b, split);
+  lo.v = _mm256_permute2x128_si256(a, b, 0x20);
+  hi.v = _mm256_permute2x128_si256(a, b, 0x31);
+}
+
+// Two adjacent 32-bit words per lane: lo = p[idx], hi = p[idx + 1] (p: 32-bit words).
+inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
+  alignas(32) int ix[8];
+  istore(ix, idx);
+  auto w = [&](int l) {
+    long long v;
+    __builtin_memcpy(&v, p + ix[l], 8);
+    return v;
+  };
+  auto pair = [&](int l) { return _mm_insert_epi64(_mm_cvtsi64_si128(w(l)), w(l + 1), 1); };
+  __m256i a = _mm256_inserti128_si256(_mm256_castsi128_si256(pair(0)), pair(2), 1);
+  __m256i b = _mm256_inserti128_si256(_mm256_castsi128_si256(pair(4)), pair(6), 1);
+  const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+  a = _mm256_permutevar8x32_epi32(a, split);
   b = _mm256_permutevar8x32_epi32(b, split);
   lo.v = _mm256_permute2x128_si256(a, b, 0x20);
   hi.v = _mm256_permute2x128_si256(a, b, 0x31);

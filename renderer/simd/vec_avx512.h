@@ -27,6 +27,8 @@ inline I operator*(I a, I b) { return {_mm512_mullo_epi32(a.v, b.v)}; }
 inline I operator&(I a, I b) { return {_mm512_and_si512(a.v, b.v)}; }
 inline I imin(I a, I b) { return {_mm512_min_epi32(a.v, b.v)}; }
 template <int n> inline I srl(I a) { return {_mm512_srli_epi32(a.v, n)}; }
+template <int n> inline I sra(I a) { return {_mm512_srai_epi32(a.v, n)}; }
+template <int n> inline I sll(I a) { return {_mm512_slli_epi32(a.v, n)}; }
 inline F to_f(I a) { return {_mm512_cvtepi32_ps(a.v)}; }
 inline I trunc_i(F a) { return {_mm512_cvttps_epi32(a.v)}; }
 inline I as_i(F a) { return {_mm512_castps_si512(a.v)}; }
@@ -67,6 +69,25 @@ inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) {
   alignas(64) int ix[16];
   store_lanes(ix, idx);
   auto pair = [&](int l) { return _mm_insert_epi64(_mm_cvtsi64_si128(int64_t(p[ix[l]])), int64_t(p[ix[l + 1]]), 1); };
+  auto quad = [&](int l) { return _mm256_inserti128_si256(_mm256_castsi128_si256(pair(l)), pair(l + 2), 1); };
+  __m512i a = _mm512_inserti64x4(_mm512_castsi256_si512(quad(0)), quad(4), 1);
+  __m512i b = _mm512_inserti64x4(_mm512_castsi256_si512(quad(8)), quad(12), 1);
+  const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+  const __m512i odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+  lo.v = _mm512_permutex2var_epi32(a, even, b);
+  hi.v = _mm512_permutex2var_epi32(a, odd, b);
+}
+
+// Two adjacent 32-bit words per lane: lo = p[idx], hi = p[idx + 1] (gather64()'s loads).
+inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
+  alignas(64) int ix[16];
+  store_lanes(ix, idx);
+  auto w = [&](int l) {
+    int64_t v;
+    __builtin_memcpy(&v, p + ix[l], 8);
+    return v;
+  };
+  auto pair = [&](int l) { return _mm_insert_epi64(_mm_cvtsi64_si128(w(l)), w(l + 1), 1); };
   auto quad = [&](int l) { return _mm256_inserti128_si256(_mm256_castsi128_si256(pair(l)), pair(l + 2), 1); };
   __m512i a = _mm512_inserti64x4(_mm512_castsi256_si512(quad(0)), quad(4), 1);
   __m512i b = _mm512_inserti64x4(_mm512_castsi256_si512(quad(8)), quad(12), 1);

@@ -27,6 +27,8 @@ inline I operator*(I a, I b) { return {_mm_mullo_epi32(a.v, b.v)}; }
 inline I operator&(I a, I b) { return {_mm_and_si128(a.v, b.v)}; }
 inline I imin(I a, I b) { return {_mm_min_epi32(a.v, b.v)}; }
 template <int n> inline I srl(I a) { return {_mm_srli_epi32(a.v, n)}; }
+template <int n> inline I sra(I a) { return {_mm_srai_epi32(a.v, n)}; }
+template <int n> inline I sll(I a) { return {_mm_slli_epi32(a.v, n)}; }
 inline F to_f(I a) { return {_mm_cvtepi32_ps(a.v)}; }
 inline I trunc_i(F a) { return {_mm_cvttps_epi32(a.v)}; }
 inline I as_i(F a) { return {_mm_castps_si128(a.v)}; }
@@ -73,6 +75,15 @@ inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) {
   lo.v = _mm_setr_epi32(int(uint32_t(w0)), int(uint32_t(w1)), int(uint32_t(w2)), int(uint32_t(w3)));
   hi.v = _mm_setr_epi32(int(uint32_t(w0 >> 32)), int(uint32_t(w1 >> 32)), int(uint32_t(w2 >> 32)),
                         int(uint32_t(w3 >> 32)));
+}
+
+// Two adjacent 32-bit words per lane: lo = p[idx], hi = p[idx + 1].
+inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
+  alignas(16) int ix[4];
+  istore(ix, idx);
+  const uint32_t *p0 = p + ix[0], *p1 = p + ix[1], *p2 = p + ix[2], *p3 = p + ix[3];
+  lo.v = _mm_setr_epi32(int(p0[0]), int(p1[0]), int(p2[0]), int(p3[0]));
+  hi.v = _mm_setr_epi32(int(p0[1]), int(p1[1]), int(p2[1]), int(p3[1]));
 }
 
 // out[c][lane] = t[4 idx[lane] + c], c < 8: two 16-byte loads per lane and two 4x4 transposes.
