@@ -2,6 +2,7 @@
 # GLM's headers for the camera's matrix input (from_inverse_view_projection; glm::glm is found
 # at the top so that every directory linking the renderer sees it).
 add_library(tauview_renderer STATIC
+  builtin_look.cpp
   camera.cpp
   json.cpp
   lighting.cpp

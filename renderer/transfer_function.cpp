@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "builtin_look.h"
 #include "error.h"
 #include "json.h"
 #include "volume.h"
@@ -215,6 +216,8 @@ DefaultTfSplit default_tf_split(const Volume& v) {
 }
 
 TransferFunction default_tf(const Volume& v) {
+  // A built-in designed with its own look (builtin:knot) is shown with its TF.
+  if (auto look = builtin_look(v)) return look->tf;
   // Transparent on the background class of Otsu's split (its noise included, so that empty-
   // space skipping removes it from the first view), an opacity ramp over the structure's values:
   // faint at the class boundary (skin, soft tissue, thin branches), opaque at its far end (bone).

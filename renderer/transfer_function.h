@@ -57,6 +57,7 @@ void save_tf(const TransferFunction& tf, const std::string& path);
 // A transfer function that shows any volume recognisably: zero over the histogram's background
 // class (Otsu's split, noise included), a ramp of opacity and a cool-to-warm colour map over the
 // structure's values (docs/viewer.md, "The default transfer function").
+// A built-in with a designed look (builtin_look.h) gets its own TF instead.
 TransferFunction default_tf(const Volume& v);
 
 // How default_tf() reads the histogram (kDefaultTfBins bins over the value range): Otsu's split

@@ -146,13 +146,94 @@ double nested_spheres(double x, double y, double z) {
   return std::max({core, shells, lobes});
 }
 
+// A CT-like phantom worth rotating, the viewer's first volume: a (2,3) torus knot of "bone"
+// (stored 220) inside a thin ellipsoidal "skin" (stored 100) with four round holes, in air (0).
+// Both edges are smooth over about two voxels (tanh profiles), so the central-difference
+// gradients give clean normals: flat under unshaded rendering, it needs lighting to read.
+// The knot's distance field is splatted segment by segment (each voxel keeps its nearest
+// segment), which is exact and deterministic (min does not depend on order).
+Volume make_knot(int n) {
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kTube = 0.1, kSkin = 0.032;  // tube radius, skin half-thickness
+  const double voxel = 2.0 / (n - 1), w = 1.2 * voxel;  // edge width of the tanh profiles
+  auto knot_point = [&](double t) {
+    const double r = 0.5 + 0.22 * std::cos(3 * t);
+    return Vec3{r * std::cos(2 * t), r * std::sin(2 * t), -0.3 * std::sin(3 * t)};
+  };
+  std::vector<float> dist(size_t(n) * size_t(n) * size_t(n), 1e9f);
+  auto index = [n](int x, int y, int z) { return (size_t(z) * size_t(n) + size_t(y)) * size_t(n) + size_t(x); };
+  auto to_grid = [&](double c) { return (c + 1) / voxel; };
+  constexpr int kSegments = 720;
+  const double reach = kTube + 4 * w;
+  Vec3 a = knot_point(0);
+  for (int i = 1; i <= kSegments; ++i) {
+    const Vec3 b = knot_point(2 * kPi * i / kSegments), ab = b - a;
+    const double ab2 = dot(ab, ab);
+    int lo[3], hi[3];
+    const double pa[3] = {a.x, a.y, a.z}, pb[3] = {b.x, b.y, b.z};
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::max(0, int(std::floor(to_grid(std::min(pa[k], pb[k]) - reach))));
+      hi[k] = std::min(n - 1, int(std::ceil(to_grid(std::max(pa[k], pb[k]) + reach))));
+    }
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x) {
+          const Vec3 p{x * voxel - 1, y * voxel - 1, z * voxel - 1}, ap = p - a;
+          const double t = std::clamp(dot(ap, ab) / ab2, 0.0, 1.0);
+          const Vec3 q = ap - ab * t;
+          float& d = dist[index(x, y, z)];
+          d = std::min(d, float(std::sqrt(dot(q, q))));
+        }
+    a = b;
+  }
+  // Round holes (unit axis, half-angle in degrees): a wide one on top, which the default
+  // camera (from +z) looks through onto the knot, two "eye sockets" at the front (-y) and one
+  // at the back-left.
+  struct Hole {
+    Vec3 axis;
+    double cos_half;
+  };
+  auto hole = [&](Vec3 axis, double deg) { return Hole{normalize(axis), std::cos(deg * kPi / 180)}; };
+  const Hole holes[] = {hole({0, 0, 1}, 40), hole({0.38, -1, 0.25}, 24), hole({-0.38, -1, 0.25}, 24),
+                        hole({-0.8, 0.6, -0.2}, 30)};
+  const double axes[3] = {0.92, 0.92, 0.66};
+  Volume v;
+  v.dims = {n, n, n};
+  v.data8.resize(v.voxel_count());
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const Vec3 p{x * voxel - 1, y * voxel - 1, z * voxel - 1};
+        // The tanh profiles are 0 (or the full value) to well below half a step of the uint8
+        // beyond 7 edge widths: skipped there, which makes generation several times faster.
+        const double db = (kTube - dist[index(x, y, z)]) / w;
+        const double bone = db < -7 ? 0 : 220 * 0.5 * (1 + std::tanh(db));
+        // Distance to the ellipsoid, to first order: (|p / axes| - 1) times the smallest axis.
+        const Vec3 e{p.x / axes[0], p.y / axes[1], p.z / axes[2]};
+        const double er = length(e), ds = (kSkin - std::abs(er - 1) * axes[2]) / w;
+        double skin = ds < -7 ? 0 : 100 * 0.5 * (1 + std::tanh(ds));
+        if (skin > bone) {
+          const Vec3 dir = normalize(p);
+          for (const Hole& h : holes) {
+            // Smooth rim: the skin fades over a few degrees inside the hole's cone.
+            const double dh = (dot(dir, h.axis) - h.cos_half) / 0.012;
+            if (dh > -7) skin *= 0.5 * (1 - std::tanh(dh));
+          }
+        }
+        v.data8[v.index(x, y, z)] = uint8_t(std::lround(std::clamp(std::max(bone, skin), 0.0, 255.0)));
+      }
+  v.name = "builtin:knot";
+  return v;
+}
+
 }  // namespace
 
-std::vector<std::string> builtin_names() { return {"nested-spheres", "marschner-lobb", "ramp"}; }
+std::vector<std::string> builtin_names() { return {"knot", "nested-spheres", "marschner-lobb", "ramp"}; }
 
 Volume make_builtin(const std::string& name) {
   if (name == "marschner-lobb") return generate(name, 64, marschner_lobb);
   if (name == "nested-spheres") return generate(name, 96, nested_spheres);
+  if (name == "knot") return make_knot(kKnotSize);
   if (name == "ramp") {
     Volume v = make_ramp_x({64, 64, 64}, 0, 255);
     v.name = "builtin:ramp";

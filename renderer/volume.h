@@ -69,8 +69,11 @@ void validate(const Volume& v, const std::string& what);
 // Throws Error for an unknown name (the message lists the known ones).
 Volume make_builtin(const std::string& name);
 std::vector<std::string> builtin_names();
-// The volume the viewer opens when none is given.
-inline const char* kDefaultBuiltin = "nested-spheres";
+// The volume the viewer opens when none is given: the knot phantom, which has its own look
+// (builtin_look.h: a bone-and-skin TF, shading on).
+inline const char* kDefaultBuiltin = "knot";
+// builtin:knot's grid (kKnotSize^3 uint8).
+inline constexpr int kKnotSize = 128;
 
 // Test helpers that also serve as built-ins: a constant volume and a linear ramp along x.
 Volume make_constant(std::array<int, 3> dims, uint8_t value);

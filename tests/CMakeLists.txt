@@ -28,6 +28,7 @@ tauview_test(volume_io_test SOURCES volume_io_test.cpp LABELS unit)
 tauview_test(render_test SOURCES render_test.cpp LABELS render threads)
 tauview_test(thread_pool_test SOURCES thread_pool_test.cpp LABELS unit threads)
 tauview_test(shading_test SOURCES shading_test.cpp LABELS render)
+tauview_test(builtin_knot_test SOURCES builtin_knot_test.cpp LABELS render)
 tauview_test(render_alloc_test SOURCES render_alloc_test.cpp LABELS render)
 # Independent known answers: slab colour per method, ERT bound, perspective paths, 16-bit
 # threshold, random scenes (SIMD vs scalar, convergence to the reference).

@@ -79,6 +79,13 @@ TEST(ViewerController, NoVolumeOpensTheDefaultBuiltin) {
   ViewerController c(small_config(""));
   open(c);
   EXPECT_EQ(c.volume()->spec, std::string("builtin:") + kDefaultBuiltin);
+  // The first view is lit (the built-in's look), and the scene was built for it.
+  EXPECT_TRUE(c.options().shading.on);
+  EXPECT_TRUE(c.built_params().shade);
+  // A file keeps today's default: unlit.
+  ViewerController ramp(small_config());
+  open(ramp);
+  EXPECT_FALSE(ramp.options().shading.on);
 }
 
 TEST(ViewerController, TfEditsReachTheImageAndUndoRestoresIt) {

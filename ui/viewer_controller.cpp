@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "builtin_look.h"
 #include "io/image_io.h"
 #include "io/paraview_tf.h"
 #include "render_settings.h"
@@ -108,6 +109,10 @@ void ViewerController::install(LoadedVolume v) {
     tf_.set_threshold(std::nullopt, false);
     arcball_.reset();
   }
+  // A built-in designed to be lit (builtin:knot, the first view) turns shading on; a session
+  // applied below sets its own.
+  if (auto look = builtin_look(v.volume->volume()); look && look->shade && !options_.shading.on)
+    set_shading_enabled(scene_params_, options_, true);
   volume_ = std::move(v);
   apply_layout_mode();
   histogram_ = volume_->histogram, histogram_window_ = volume_->window;

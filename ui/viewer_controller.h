@@ -37,7 +37,7 @@
 namespace tauview::ui {
 
 struct ViewerConfig {
-  std::string volume;  // path or builtin:NAME (default: the built-in nested spheres)
+  std::string volume;  // path or builtin:NAME (default: kDefaultBuiltin, lit by its look)
   RawOptions raw;
   std::optional<TransferFunction> tf;  // absent: the volume's default TF
   // A TF file (ours or a ParaView preset) read when the volume is loaded; wins over `tf`.

@@ -118,7 +118,7 @@ expect_fail "opacity point 1 has opacity" builtin:ramp "${common[@]}" --tf bad_t
 
 step "no VOLUME opens the default built-in volume"
 timeout 120 "$TAUVIEW" --no-ini --window ${W}x${H} --threads 2 --screenshot f.png > f.log || fail "default volume run failed"
-expect_line f.log "volume builtin:nested-spheres"
+expect_line f.log "volume builtin:knot"
 check lit f.png $VIEW 40 0.05 || fail "no default volume in the view"
 
 step "the window size persists in the layout file"
