@@ -144,6 +144,11 @@ void ViewerController::apply_preset(int index) {
   if (!volume_) return;
   preset_ = index;
   apply_tf_preset(tf_, index, volume_->default_tf);
+  // The CT presets carry lighting, as Slicer's do (tf_presets.h).
+  if (apply_preset_lighting(options_.shading, index)) {
+    set_shading_enabled(scene_params_, options_, options_.shading.on);
+    request_dirty_ = true;
+  }
 }
 
 void ViewerController::set_layout_mode(LayoutMode m) {
