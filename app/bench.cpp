@@ -289,6 +289,7 @@ struct Variant {
   double sq_err = 0;
   size_t err_count = 0;
   bool keep_image = false;
+  bool unlit = false;  // a shaded run's unlit twin of a row (timed only)
   ImageF image;
 };
 
@@ -308,6 +309,7 @@ class Timer {
     o.layout = v.layout;
     o.reference_step = s_.info.reference_step;  // a `reference` row reproduces the cached ground truth
     o.shading = c_.shading;
+    if (v.unlit) o.shading.on = false;
     return o;
   }
 
@@ -446,6 +448,19 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
   if (ratios)
     for (Isa i : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512})
       if (isa_available(i)) vs.push_back(make_variant(Method::preint, ratio_step, true, Layout::plain, i, threads, &scene_for(Method::preint, ratio_step)));
+  const size_t n_isa_end = vs.size();
+  // A shaded run times the lit rows' unlit twins in the same passes: the cost of lighting.
+  std::vector<size_t> unlit_of(n_table, SIZE_MAX);
+  if (c.shading.on)
+    for (size_t i = 0; i < n_table; ++i) {
+      const Variant& v = vs[i];
+      if (!v.ess || (v.method != Method::standard && v.method != Method::preint && v.method != Method::preint_full))
+        continue;
+      Variant u = make_variant(v.method, v.step, true, v.layout, isa, threads, v.scene);
+      u.unlit = true;
+      unlit_of[i] = vs.size();
+      vs.push_back(std::move(u));
+    }
   logf(c, s.info.name + ": " + std::to_string(vs.size()) + " variants x " + std::to_string(s.cameras.size()) +
               " views x " + std::to_string(c.reps) + " reps");
   for (auto& v : vs) timer.quality_pass(v);
@@ -462,6 +477,7 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
     r.max_ms = *std::max_element(v.times.begin(), v.times.end());
     r.samples = v.samples, r.nominal = v.nominal;
     if (v.err_count) r.rmse = variant_rmse(v);
+    if (unlit_of[i] != SIZE_MAX) r.unshaded_ms = median(vs[unlit_of[i]].times);
     out.rows.push_back(r);
     if (v.keep_image) out.images[{v.method, v.step}] = v.image;
   }
@@ -483,7 +499,7 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
     sr.scalar_noess_ms = median(vs[n_table].times);
     sr.scalar_ess_ms = median(vs[n_table + 1].times);
     sr.best_ms = std::numeric_limits<double>::infinity();
-    for (size_t i = n_ratio_end; i < vs.size(); ++i) sr.per_isa_ms.push_back({vs[i].isa, median(vs[i].times)});
+    for (size_t i = n_ratio_end; i < n_isa_end; ++i) sr.per_isa_ms.push_back({vs[i].isa, median(vs[i].times)});
     for (size_t i = n_table + 2; i < n_ratio_end; ++i) {
       double m = median(vs[i].times);
       if (m < sr.best_ms) sr.best_ms = m, sr.best_layout = vs[i].layout, sr.best_isa = vs[i].isa;

@@ -67,6 +67,9 @@ struct Row {
   double samples = 0;       // mean RenderStats::samples per frame over the views
   double nominal = 0;       // mean RenderStats::nominal_samples per frame
   std::optional<double> rmse;  // against reference, RGB over black in [0, 1]
+  // Shaded runs, for standard, preint and preint-full with ESS: the same variant rendered unlit,
+  // timed in the same interleaved passes (the cost of lighting is median_ms / unshaded_ms).
+  std::optional<double> unshaded_ms;
   double fps() const { return median_ms > 0 ? 1000.0 / median_ms : 0; }
   double msamples_per_s() const { return median_ms > 0 ? samples / (median_ms * 1e3) : 0; }
   double ns_per_nominal() const { return nominal > 0 ? median_ms * 1e6 / nominal : 0; }

@@ -59,6 +59,8 @@ Json to_json(const BenchResult& r) {
       o.set("light", Json::string(light_name(r.shading)));
       o.set("segment_lighting", Json::string(segment_lighting_name(r.shading.segments)));
       o.set("gradient_opacity", Json::string(gradient_opacity_name(r.shading)));
+      o.set("unshaded_median_ms", num_or_null(row.unshaded_ms));
+      o.set("shaded_over_unshaded", row.unshaded_ms ? num_or_null(row.median_ms / *row.unshaded_ms) : Json());
       rows.push(std::move(o));
     }
     Json sj = Json::object();
@@ -155,6 +157,40 @@ Json to_json(const BenchResult& r) {
 
 namespace {
 
+// A table: markdown (| a | b |) or text columns padded to their widths; the first `left`
+// columns are left-aligned, the rest right-aligned.
+std::string grid(const std::vector<std::string>& hdr, const std::vector<std::vector<std::string>>& cells, bool markdown,
+                 size_t left) {
+  std::ostringstream o;
+  const size_t nc = hdr.size();
+  if (markdown) {
+    for (size_t i = 0; i < nc; ++i) o << "| " << hdr[i] << " ";
+    o << "|\n";
+    for (size_t i = 0; i < nc; ++i) o << (i < left ? "|---" : "|---:");
+    o << "|\n";
+    for (auto& row : cells) {
+      for (auto& cell : row) o << "| " << cell << " ";
+      o << "|\n";
+    }
+    return o.str();
+  }
+  std::vector<size_t> w(nc);
+  for (size_t i = 0; i < nc; ++i) w[i] = hdr[i].size();
+  for (auto& row : cells)
+    for (size_t i = 0; i < nc; ++i) w[i] = std::max(w[i], row[i].size());
+  auto line = [&](const std::vector<std::string>& row) {
+    for (size_t i = 0; i < nc; ++i) {
+      const std::string& cell = row[i];
+      if (i < left) o << cell << std::string(w[i] - cell.size(), ' ');
+      else o << std::string(w[i] - cell.size(), ' ') << cell;
+      o << (i + 1 < nc ? "  " : "\n");
+    }
+  };
+  line(hdr);
+  for (auto& row : cells) line(row);
+  return o.str();
+}
+
 std::string table_text(const SceneResult& s, bool markdown) {
   std::ostringstream o;
   const char* hdr[] = {"row",  "method",   "d",        "ess",    "layout", "isa",      "median ms", "min ms",
@@ -170,32 +206,7 @@ std::string table_text(const SceneResult& s, bool markdown) {
                      r.paper_fps > 0 ? fmt("%.0fx", r.fps() / r.paper_fps) : "-",
                      r.rmse ? fmt("%.5f", *r.rmse) : "-", r.rmse ? format_psnr(psnr(*r.rmse)) : "-"});
   }
-  const size_t nc = std::size(hdr);
-  if (markdown) {
-    for (size_t i = 0; i < nc; ++i) o << "| " << hdr[i] << " ";
-    o << "|\n";
-    for (size_t i = 0; i < nc; ++i) o << (i < 6 ? "|---" : "|---:");
-    o << "|\n";
-    for (auto& row : cells) {
-      for (auto& cell : row) o << "| " << cell << " ";
-      o << "|\n";
-    }
-    return o.str();
-  }
-  std::vector<size_t> w(nc);
-  for (size_t i = 0; i < nc; ++i) w[i] = std::string(hdr[i]).size();
-  for (auto& row : cells)
-    for (size_t i = 0; i < nc; ++i) w[i] = std::max(w[i], row[i].size());
-  auto line = [&](const std::vector<std::string>& row) {
-    for (size_t i = 0; i < nc; ++i) {
-      std::string cell = row[i];
-      if (i < 6) o << cell << std::string(w[i] - cell.size(), ' ');
-      else o << std::string(w[i] - cell.size(), ' ') << cell;
-      o << (i + 1 < nc ? "  " : "\n");
-    }
-  };
-  line(std::vector<std::string>(std::begin(hdr), std::end(hdr)));
-  for (auto& row : cells) line(row);
+  o << grid(std::vector<std::string>(std::begin(hdr), std::end(hdr)), cells, markdown, 6);
   return o.str();
 }
 
@@ -308,6 +319,59 @@ std::string targets_text(const SceneResult& s, const std::string& bullet) {
   return o.str();
 }
 
+// Shaded runs: every row and the reference are lit. The rows that have an unlit twin
+// (standard, preint, preint-full with ESS), the faster layout of each: shaded against unshaded
+// time, RMSE against the shaded reference; the gradients' memory and precomputation; the
+// issue's shading targets (reported, never asserted).
+std::string shading_text(const BenchResult& res, const SceneResult& s, bool markdown, const std::string& bullet) {
+  if (!res.shading.on) return "";
+  const Shading& sh = res.shading;
+  std::ostringstream o;
+  o << bullet << "shaded: ambient " << fmt("%g", sh.ambient) << ", diffuse " << fmt("%g", sh.diffuse) << ", specular "
+    << fmt("%g", sh.specular) << ", power " << fmt("%g", sh.specular_power) << ", light " << light_name(sh)
+    << ", segments " << segment_lighting_name(sh.segments) << ", gradient opacity " << gradient_opacity_name(sh)
+    << "; every row and the reference lit (RMSE against the shaded reference)\n";
+  o << bullet << "gradients: " << fmt("%.2f", s.gradient_bytes / 1048576.0) << " MiB"
+    << (s.plain_bytes ? " (" + fmt("%.1f", double(s.gradient_bytes) / double(s.plain_bytes)) + "x the plain layout)" : "")
+    << ", precomputed in "
+    << fmt("%.1f", s.gradient_ms) << " ms (once per volume, on its first shaded frame)\n";
+  std::vector<const Row*> shown;
+  for (auto& r : s.rows) {
+    if (!r.unshaded_ms) continue;
+    auto same = std::find_if(shown.begin(), shown.end(), [&](const Row* q) { return q->method == r.method && same_step(q->step, r.step); });
+    if (same == shown.end()) shown.push_back(&r);
+    else if (r.median_ms < (*same)->median_ms) *same = &r;
+  }
+  if (shown.empty()) return o.str();
+  std::vector<std::vector<std::string>> cells;
+  for (const Row* r : shown)
+    cells.push_back({method_name(r->method), fmt("%g", r->step), layout_name(r->layout), fmt("%.3f", r->median_ms),
+                     fmt("%.0f", r->fps()), fmt("%.3f", *r->unshaded_ms), fmt("%.0f", 1000.0 / *r->unshaded_ms),
+                     fmt("%.2fx", r->median_ms / *r->unshaded_ms), r->rmse ? fmt("%.5f", *r->rmse) : "-"});
+  o << "\n"
+    << grid({"method", "d", "layout", "shaded ms", "fps", "unshaded ms", "unshaded fps", "shaded/unshaded", "RMSE (shaded ref)"},
+            cells, markdown, 3)
+    << "\n";
+  auto find = [&](Method m, double d) -> const Row* {
+    for (const Row* r : shown)
+      if (r->method == m && same_step(r->step, d)) return r;
+    return nullptr;
+  };
+  if (s.name == "table1") {
+    if (const Row* r = find(Method::preint_full, 0.9)) {
+      o << bullet << "target: shaded preint-full d=0.9 >= 600 fps; measured " << fmt("%.0f", r->fps()) << " fps\n";
+      o << bullet << "target: shaded/unshaded <= 1.6x (preint-full d=0.9); measured "
+        << fmt("%.2fx", r->median_ms / *r->unshaded_ms) << "\n";
+    }
+  } else if (s.name == "large") {
+    for (Method m : {Method::standard, Method::preint})
+      if (const Row* r = find(m, 0.5))
+        o << bullet << "target: large scene shaded >= 40 fps; " << method_name(m) << " d=0.5 measured "
+          << fmt("%.0f", r->fps()) << " fps\n";
+  }
+  return o.str();
+}
+
 std::string scene_header(const SceneResult& s, const std::string& bullet) {
   std::ostringstream o;
   o << bullet << "volume: " << s.volume_desc << "\n" << bullet << "transfer function: " << s.tf_desc << "\n";
@@ -328,7 +392,7 @@ std::string format_text(const BenchResult& r) {
     << "; load average before " << r.load_before << ", after " << r.load_after << "\n";
   for (auto& s : r.scenes) {
     o << "\nscene " << s.name << "\n" << scene_header(s, "  ") << "\n" << table_text(s, false) << "\n"
-      << extras_text(s, "  ") << targets_text(s, "  ");
+      << extras_text(s, "  ") << targets_text(s, "  ") << shading_text(r, s, false, "  ");
   }
   return o.str();
 }
@@ -339,7 +403,7 @@ std::string format_markdown(const BenchResult& r) {
     << "; load average (1/5/15 min) before " << r.load_before << ", after " << r.load_after << "\n";
   for (auto& s : r.scenes) {
     o << "\n## Scene " << s.name << "\n\n" << scene_header(s, "- ") << "\n" << table_text(s, true) << "\n"
-      << extras_text(s, "- ") << targets_text(s, "- ");
+      << extras_text(s, "- ") << targets_text(s, "- ") << shading_text(r, s, true, "- ");
   }
   return o.str();
 }

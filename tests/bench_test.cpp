@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -230,6 +231,75 @@ TEST(BenchRows, EssAndLayoutDoNotChangeTheImage) {
       if (a.method == b.method && a.step == b.step && a.layout == b.layout && a.ess && !b.ess) {
         EXPECT_LE(a.samples, b.samples);
       }
+}
+
+// A shaded run: the lit rows of standard, preint and preint-full with ESS carry their unlit
+// twin's time, others do not; the text gains the shaded table (one line per method and d, its
+// ratio the two medians' quotient), the gradients' cost and the shading targets; the JSON rows
+// gain the twin's time and ratio. An unlit run prints none of it.
+TEST(BenchText, ShadedRowsGetTheirOwnTable) {
+  bench::BenchConfig c = tiny_config();
+  c.methods = {Method::standard, Method::preint, Method::preint_exact, Method::preint_full};
+  c.layouts = {Layout::plain};
+  c.shading.on = true;
+  bench::BenchResult r = bench::run_bench(c);
+  const auto& rows = r.scenes.at(0).rows;
+  ASSERT_EQ(rows.size(), 16u);  // 4 methods x 2 d x ESS on/off
+  for (auto& row : rows) {
+    const bool twin = row.ess && row.method != Method::preint_exact;
+    EXPECT_EQ(row.unshaded_ms.has_value(), twin) << method_name(row.method) << " d=" << row.step << " ess=" << row.ess;
+    if (row.unshaded_ms) {
+      EXPECT_GT(*row.unshaded_ms, 0);
+    }
+  }
+  EXPECT_GT(r.scenes[0].gradient_bytes, 0u);
+  const std::string text = bench::format_text(r);
+  EXPECT_NE(text.find("shaded: ambient 0.1, diffuse 0.7, specular 0.2, power 10, light head"), std::string::npos) << text;
+  EXPECT_NE(text.find("gradients: "), std::string::npos);
+  EXPECT_NE(text.find("target: shaded preint-full d=0.9 >= 600 fps; measured"), std::string::npos);
+  EXPECT_NE(text.find("target: shaded/unshaded <= 1.6x (preint-full d=0.9); measured"), std::string::npos);
+  // The shaded table: its header, then one line per (method, d) with a twin.
+  const size_t h = text.find("shaded ms");
+  ASSERT_NE(h, std::string::npos);
+  std::istringstream lines(text.substr(text.rfind('\n', h) + 1));
+  std::string line;
+  std::getline(lines, line);
+  for (const char* col : {"method", "d", "layout", "fps", "unshaded ms", "unshaded fps", "shaded/unshaded", "RMSE (shaded ref)"})
+    EXPECT_NE(line.find(col), std::string::npos) << col;
+  int n = 0;
+  while (std::getline(lines, line) && !line.empty()) {
+    std::istringstream f(line);
+    std::string method, d, layout, ms, fps, ums, ufps, ratio, err;
+    ASSERT_TRUE(f >> method >> d >> layout >> ms >> fps >> ums >> ufps >> ratio >> err) << line;
+    EXPECT_TRUE(method == "standard" || method == "preint" || method == "preint-full") << line;
+    EXPECT_EQ(layout, "plain");
+    EXPECT_EQ(ratio.back(), 'x');
+    // The ratio is the two medians' quotient (printed to 2 decimals).
+    const bench::Row* row = nullptr;
+    for (auto& q : rows)
+      if (method_name(q.method) == method && q.ess && std::abs(q.step - std::stod(d)) < 1e-9) row = &q;
+    ASSERT_TRUE(row && row->unshaded_ms) << line;
+    EXPECT_NEAR(std::stod(ratio), row->median_ms / *row->unshaded_ms, 0.0051) << line;
+    EXPECT_NEAR(std::stod(ms), row->median_ms, 0.00051) << line;
+    EXPECT_GT(std::stod(err), 0) << line;
+    ++n;
+  }
+  EXPECT_EQ(n, 6);
+  const Json j = bench::to_json(r);
+  for (const Json& row : j.find("rows")->items()) {
+    ASSERT_NE(row.find("unshaded_median_ms"), nullptr);
+    ASSERT_NE(row.find("shaded_over_unshaded"), nullptr);
+    if (!row.find("unshaded_median_ms")->is_null()) {
+      EXPECT_DOUBLE_EQ(row.find("shaded_over_unshaded")->as_number(),
+                       row.find("median_ms")->as_number() / row.find("unshaded_median_ms")->as_number());
+    }
+  }
+  // Unlit: no twin, no shaded section.
+  c.shading.on = false;
+  c.methods = {Method::preint_full};
+  bench::BenchResult u = bench::run_bench(c);
+  for (auto& row : u.scenes.at(0).rows) EXPECT_FALSE(row.unshaded_ms);
+  EXPECT_EQ(bench::format_text(u).find("shaded"), std::string::npos);
 }
 
 TEST(BenchReport, WritesEveryFileAtTheDocumentedSize) {
