@@ -147,6 +147,21 @@ void draw_lighting(ViewerController& c) {
   slider("Light azimuth", sh.light_azimuth, -180, 180, 0);
   slider("Light elevation", sh.light_elevation, -90, 90, 0);
   ImGui::EndDisabled();
+  // Slicer's gradient opacity: extinction scaled by the gradient magnitude's ramp from lo to hi
+  // (data units per world unit), live like the coefficients.
+  if (ImGui::Checkbox("Gradient opacity", &sh.gradient_opacity)) c.camera_changed();
+  ImGui::BeginDisabled(!sh.gradient_opacity);
+  float range[2] = {float(sh.gradient_lo), float(sh.gradient_hi)};
+  const float top = c.volume() ? float(c.tf().window().hi - c.tf().window().lo) : 255.0f;
+  if (ImGui::DragFloatRange2("##gradient_range", &range[0], &range[1], std::max(top / 500, 0.001f), 0, top, "lo %.3g",
+                             "hi %.3g", ImGuiSliderFlags_AlwaysClamp)) {
+    // validate() wants 0 <= lo < hi.
+    sh.gradient_lo = std::max(0.0f, range[0]);
+    sh.gradient_hi = std::max(double(range[1]), sh.gradient_lo + 1e-6);
+    c.camera_changed();
+  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Gradient magnitude (data units per world unit) from transparent to full opacity");
+  ImGui::EndDisabled();
   ImGui::EndDisabled();
 }
 
