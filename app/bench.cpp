@@ -270,6 +270,8 @@ SceneSetup setup_large(const BenchConfig& c) {
   s.cameras = orbit_cameras(c, views, radius);
   s.info.camera_desc = camera_desc(c, views);
   s.methods = {Method::standard, Method::preint};
+  // Shaded runs add the default method (issue 11's shaded rows; its unlit twin gives the cost).
+  if (c.shading.on) s.methods.push_back(Method::preint_full);
   s.steps = {0.5};
   return s;
 }
