@@ -95,6 +95,9 @@ TEST(RefinementPlan, BaseGridThenBandsCoverEveryPixel) {
       for (const LatticeChunk& c : plan)
         for (int j = 0; j < c.height(h); ++j)
           for (int i = 0; i < c.width(w); ++i) ++hits[size_t(c.y + c.stride * (c.row0 + j)) * w + c.x + c.stride * i];
+      if (m == &fast || (m == &medium && w < 875)) {
+        EXPECT_EQ(plan_refinement(w, h, band, band, 35, 50).size(), 1u);
+      }
       if (m && m->predict(double(w) * h) <= 35) {
         ASSERT_EQ(plan.size(), 1u);
         EXPECT_EQ(plan[0].stride, 1);
@@ -120,6 +123,8 @@ TEST(RefinementPlan, BaseGridThenBandsCoverEveryPixel) {
       }
       EXPECT_EQ(next_row, h);
       if (m == &medium && w == 875) {
+        // 66 ms: more than a chunk, and more than the 50 ms one whole render may take.
+        EXPECT_EQ(plan_refinement(w, h, band, band, 35, 50).size(), 3u);
         EXPECT_EQ(plan.size(), 3u) << "the base grid and two bands";
       }
       // Every pixel once, the base grid's twice.
@@ -128,6 +133,19 @@ TEST(RefinementPlan, BaseGridThenBandsCoverEveryPixel) {
         for (int x = 0; x < w; ++x) ASSERT_EQ(hits[size_t(y) * w + x], x % g == 0 && y % g == 0 ? 2 : 1) << x << "," << y;
     }
   }
+}
+
+TEST(RefinementPlan, OneWholeRenderWhenItFitsTheChunkTime) {
+  // 45 ms for 875x756: over a chunk (35 ms, which leaves time to compose), within the 50 ms
+  // that one whole render (nothing to compose) may take.
+  CostModel m;
+  const double per_px = 45.0 / (875.0 * 756);
+  m.add(1000, 1000 * per_px), m.add(4000, 4000 * per_px);
+  const std::vector<LatticeChunk> whole = plan_refinement(875, 756, m, m, 35, 50);
+  ASSERT_EQ(whole.size(), 1u);
+  EXPECT_EQ(whole[0].stride, 1);
+  EXPECT_EQ(whole[0].height(756), 756);
+  EXPECT_GT(plan_refinement(875, 756, m, m, 35).size(), 2u) << "without the allowance: a grid and bands";
 }
 
 TEST(RefineImage, InterpolatesFromTheFinestCompleteGridAndEndsExact) {

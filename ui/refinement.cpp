@@ -8,10 +8,10 @@
 namespace tauview::ui {
 
 std::vector<LatticeChunk> plan_refinement(int w, int h, const CostModel& lattice, const CostModel& band,
-                                          double chunk_ms) {
+                                          double chunk_ms, double whole_ms) {
   std::vector<LatticeChunk> plan;
   const double full = double(w) * double(h);
-  if (band.ready() && band.predict(full) <= chunk_ms) {
+  if (band.ready() && band.predict(full) <= std::max(chunk_ms, whole_ms)) {
     plan.push_back({1, 0, 0, 0, 0});  // the whole image fits a chunk: nothing to refine through
     return plan;
   }

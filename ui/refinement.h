@@ -44,9 +44,10 @@ inline constexpr int kDefaultBands = 4;      // without a cost model
 
 // The chunks for a w x h image. lattice: the model of base-grid chunks (in pixels); band: the
 // model of full-resolution renders (ready or not: the default plan, a stride-4 grid then
-// kDefaultBands bands); chunk_ms: the budget per chunk.
+// kDefaultBands bands); chunk_ms: the budget per chunk; whole_ms: the most one render of the
+// whole image may take (it needs no composing: default chunk_ms).
 std::vector<LatticeChunk> plan_refinement(int w, int h, const CostModel& lattice, const CostModel& band,
-                                          double chunk_ms);
+                                          double chunk_ms, double whole_ms = 0);
 
 // Bands of whole tile rows from row_begin to the bottom, each predicted by `band` (whose work is
 // in row_work's units) to fit chunk_ms, at least one tile row each. row_work: per image row.

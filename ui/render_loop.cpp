@@ -334,10 +334,11 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
     if (!v.scene) throw Error("no scene to render");
     const Scene& scene = *v.scene;
     out.step = scene.tables->step;
-    // Chunks leave room in the 50 ms for composing the shown image. Whether the whole image
-    // fits one: the governed frames' model (at step factor 1 its work is pixels).
+    // Chunks leave room in the 50 ms for composing the shown image; one render of the whole
+    // image needs none, and takes the 50 ms. Whether it fits: the governed frames' model (at
+    // step factor 1 its work is pixels).
     const double chunk_ms = 0.7 * kRefineChunkMs;
-    std::vector<LatticeChunk> plan = plan_refinement(fw, fh, lattice_cost, governor.model(), chunk_ms);
+    std::vector<LatticeChunk> plan = plan_refinement(fw, fh, lattice_cost, governor.model(), chunk_ms, kRefineChunkMs);
     // The bands' model, in row_work() units, once the base grid is known (below).
     CostModel bands;
     const CancelToken cancel{&loop.refine_gen_, gen};
