@@ -11,8 +11,26 @@
 
 enum class GStore { g8, g16 };  // PreparedVolume::shaded8 / shaded16
 
+// A sample: its value and what its gradient is interpolated from. 8-bit: the 8 corner words
+// and the cell fractions, the gradient left to grad_v() (lit samples only: most samples are
+// never lit, and the gradient's decoding and 21 lerps are half a sample's work); 16-bit: the
+// gradient itself. Then its lighting, when a classified segment needs it.
+struct LitV {
+  F s, g[3];
+  I w[8];
+  F fx, fy, fz;
+  F D = fset(0.0f), S = fset(0.0f);  // set by light_v() only when a classified segment needs them
+};
+
+inline F trilerp_v(const F c[8], F fx, F fy, F fz) {
+  const F c00 = lerpv(c[0], c[1], fx), c10 = lerpv(c[2], c[3], fx);
+  const F c01 = lerpv(c[4], c[5], fx), c11 = lerpv(c[6], c[7], fx);
+  const F c0 = lerpv(c00, c10, fy), c1 = lerpv(c01, c11, fy);
+  return lerpv(c0, c1, fz);
+}
+
 template <GStore S>
-__attribute__((noinline)) void sample_grad_v(const Consts& k, F x, F y, F z, F& s, F g[3]) {
+__attribute__((noinline)) void sample_grad_v(const Consts& k, F x, F y, F z, LitV& o) {
   I ix, iy, iz;
   F fx, fy, fz;
   cell_pos_v(k, x, y, z, ix, iy, iz, fx, fy, fz);
@@ -20,23 +38,17 @@ __attribute__((noinline)) void sample_grad_v(const Consts& k, F x, F y, F z, F& 
   const I base = (iz * k.ny + iy) * k.nx + ix;
   const I off[8] = {base,        base + one,        base + k.sy,        base + k.sy + one,
                     base + k.sz, base + k.sz + one, base + k.sz + k.sy, base + k.sz + k.sy + one};
-  F v[8], q[3][8];
-  I words[8];
+  F v[8];
   if constexpr (S == GStore::g8) {
     // The corners (x, x + 1) of each of the four rows as one 64-bit load per lane: half the
     // gathered elements of a 32-bit gather per corner.
-    for (int r = 0; r < 4; ++r) gather_pairs32(static_cast<const uint32_t*>(k.data), off[2 * r], words[2 * r], words[2 * r + 1]);
-  }
-  for (int c = 0; c < 8; ++c) {
-    if constexpr (S == GStore::g8) {
-      // Per corner: value, then the gradient's x, y, z as snorm8, each sign-extended by moving
-      // it to the top byte and shifting it back arithmetically.
-      const I w = words[c];
-      v[c] = to_f(w & iset(0xFF));
-      q[0][c] = to_f(sra<24>(sll<16>(w)));
-      q[1][c] = to_f(sra<24>(sll<8>(w)));
-      q[2][c] = to_f(sra<24>(w));
-    } else {
+    for (int r = 0; r < 4; ++r)
+      gather_pairs32(static_cast<const uint32_t*>(k.data), off[2 * r], o.w[2 * r], o.w[2 * r + 1]);
+    for (int c = 0; c < 8; ++c) v[c] = to_f(o.w[c] & iset(0xFF));
+    o.fx = fx, o.fy = fy, o.fz = fz;
+  } else {
+    F q[3][8];
+    for (int c = 0; c < 8; ++c) {
       const I mask = iset(0xFFFF);
       I lo, hi;
       gather64(static_cast<const uint64_t*>(k.data), off[c], lo, hi);
@@ -45,16 +57,25 @@ __attribute__((noinline)) void sample_grad_v(const Consts& k, F x, F y, F z, F& 
       q[1][c] = to_f(sra<16>(sll<16>(hi)));
       q[2][c] = to_f(sra<16>(hi));
     }
+    for (int a = 0; a < 3; ++a) o.g[a] = trilerp_v(q[a], fx, fy, fz);
   }
-  auto tri = [&](const F* c) {
-    const F c00 = lerpv(c[0], c[1], fx), c10 = lerpv(c[2], c[3], fx);
-    const F c01 = lerpv(c[4], c[5], fx), c11 = lerpv(c[6], c[7], fx);
-    const F c0 = lerpv(c00, c10, fy), c1 = lerpv(c01, c11, fy);
-    return lerpv(c0, c1, fz);
-  };
-  for (int a = 0; a < 3; ++a) g[a] = tri(q[a]);
-  const F sv = tri(v);
-  s = k.identity ? sv : vmin(vmax(sv * k.scale + k.offset, fset(0.0f)), k.top);
+  const F sv = trilerp_v(v, fx, fy, fz);
+  o.s = k.identity ? sv : vmin(vmax(sv * k.scale + k.offset, fset(0.0f)), k.top);
+}
+
+// The gradient of an 8-bit sample from its corner words: the gradient's x, y, z as snorm8 in
+// bytes 1-3, each sign-extended by moving it to the top byte and shifting it back arithmetically.
+template <GStore S>
+inline void grad_v(LitV& o) {
+  if constexpr (S == GStore::g8) {
+    F q[3][8];
+    for (int c = 0; c < 8; ++c) {
+      q[0][c] = to_f(sra<24>(sll<16>(o.w[c])));
+      q[1][c] = to_f(sra<24>(sll<8>(o.w[c])));
+      q[2][c] = to_f(sra<24>(o.w[c]));
+    }
+    for (int a = 0; a < 3; ++a) o.g[a] = trilerp_v(q[a], o.fx, o.fy, o.fz);
+  }
 }
 
 // [SECTION] The light model
@@ -131,11 +152,6 @@ inline void light_v(const LightV& L, const F g[3], F& D, F& S) {
   S = sel(has, L.ks * pw, fset(0.0f));
 }
 
-// A lit sample: value, gradient (for constant lighting) and lighting.
-struct LitV {
-  F s, g[3];
-  F D = fset(0.0f), S = fset(0.0f);  // set by light_v() only when a classified segment needs them
-};
 
 // [SECTION] Shaded packet loop
 
@@ -191,47 +207,57 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
         const I kend = iload(ps.k1);
         I kk = iload(ps.k0);
         M act = from_bits(live);
-        // Samples are lit (light_v) only when a segment they end is classified: most samples
-        // of a frame lie in segments the threshold skips, and their lighting would be unused.
-        auto sample_at = [&](F x, F y, F z, LitV& o) { sample_grad_v<S>(k, x, y, z, o.s, o.g); };
+        // Samples get their gradient (grad_v) and are lit (light_v) only when a segment they
+        // end is classified: most samples of a frame lie in segments the threshold skips.
+        auto sample_at = [&](F x, F y, F z, LitV& o) { sample_grad_v<S>(k, x, y, z, o); };
         auto sample_k = [&](I ki, LitV& o) {
           const F t = vt0 + to_f(ki) * step;
           sample_at(vox + t * vdx, voy + t * vdy, voz + t * vdz, o);
         };
-        auto light = [&](LitV& o) { light_v(L, o.g, o.D, o.S); };
+        auto light = [&](LitV& o) {
+          grad_v<S>(o);
+          light_v(L, o.g, o.D, o.S);
+        };
         auto composite = [&](M m, F er, F eg, F eb, F ea) {
           cr = sel(m, cr + trans * er, cr);
           cg = sel(m, cg + trans * eg, cg);
           cb = sel(m, cb + trans * eb, cb);
           trans = sel(m, trans * (one - ea), trans);
         };
-        // The segment's end lighting: per sample (interpolated; f is lit unless f_lit, b is
-        // lit here), or from the gradient sum.
-        auto ends = [&](LitV& f, bool f_lit, LitV& b, F& Df, F& Db, F& Sf, F& Sb) {
+        // The segment's end lighting: per sample (interpolated; f is lit unless f_done, b is
+        // lit here), or from the gradient sum (f has its gradient when f_done).
+        auto ends = [&](LitV& f, bool f_done, LitV& b, F& Df, F& Db, F& Sf, F& Sb) {
           if (constant) {
+            if (!f_done) grad_v<S>(f);
+            grad_v<S>(b);
             const F g[3] = {f.g[0] + b.g[0], f.g[1] + b.g[1], f.g[2] + b.g[2]};
             light_v(L, g, Df, Sf);
             Db = Df, Sb = Sf;
           } else {
-            if (!f_lit) light(f);
+            if (!f_done) light(f);
             light(b);
             Df = f.D, Db = b.D, Sf = f.S, Sb = b.S;
           }
         };
-        LitV prev, cur, next;
-        sample_k(kk, prev);
+        // Three samples in rotation (previous, current, next), never copied: a sample is a
+        // dozen vectors.
+        LitV buf[3];
+        LitV *pp = &buf[0], *pc = &buf[1], *pn = &buf[2];
+        sample_k(kk, *pc);
         samples += unsigned(__builtin_popcount(live));
         SummedRead rp;  // summed-table read of prev.s, when prev_read
         F mp[4];        // its moment-table read
         bool prev_read = false;
-        bool prev_lit = false;  // prev.D, prev.S hold its lighting (on every lane still active)
-        sample_k(kk + ione, next);  // pipelined by one sample, as the unshaded loop
+        bool prev_done = false;  // prev has its gradient (and, interpolated, its lighting)
+        sample_k(kk + ione, *pn);  // pipelined by one sample, as the unshaded loop
         for (;;) {
           kk = kk + ione;
           act = act & (kk <= kend);
           if (!any(act)) break;
-          cur = next;
-          sample_k(kk + ione, next);
+          LitV* const spent = pp;
+          pp = pc, pc = pn, pn = spent;  // the active lanes' previous sample is the last current one
+          LitV &prev = *pp, &cur = *pc;
+          sample_k(kk + ione, *pn);
           samples += unsigned(__builtin_popcount(bits(act)));
           const F s = cur.s;
           if constexpr (Mth == Method::standard) {
@@ -248,8 +274,8 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
             const M m = act & (smax >= thr);
             if (any(m)) {
               F Df, Db, Sf, Sb;
-              ends(prev, prev_lit, cur, Df, Db, Sf, Sb);
-              prev_lit = !constant;
+              ends(prev, prev_done, cur, Df, Db, Sf, Sb);
+              prev_done = true;
               if constexpr (Mth == Method::preint_full) {
                 I i = imin(trunc_i(prev.s), size2), j = imin(trunc_i(s), size2);
                 F fi = prev.s - to_f(i), fj = s - to_f(j);
@@ -292,12 +318,9 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
                 composite(m, o[0], o[1], o[2], alpha);
               }
             } else {
-              prev_read = false, prev_lit = false;
+              prev_read = false, prev_done = false;
             }
           }
-          prev.s = sel(act, cur.s, prev.s);
-          for (int a = 0; a < 3; ++a) prev.g[a] = sel(act, cur.g[a], prev.g[a]);
-          if (prev_lit) prev.D = sel(act, cur.D, prev.D), prev.S = sel(act, cur.S, prev.S);
           act = andnot(trans < ert, act);
         }
         {
@@ -307,8 +330,11 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
           const M tm = andnot(trans < ert, from_bits(live) & (kend <= k_full) & (k_full <= kend) & (zero < tail));
           if (any(tm)) {
             const F tt = fload(ps.t_tail);
-            LitV b;
+            LitV b, prev;
             sample_at(vox + tt * vdx, voy + tt * vdy, voz + tt * vdz, b);
+            // The segment's front, the lanes' last sample k_full (= kend): sampled again, since
+            // the loop's rotation reused its buffer once the lane stopped.
+            if constexpr (Mth != Method::standard) sample_k(kend, prev);
             samples += unsigned(__builtin_popcount(bits(tm)));
             if constexpr (Mth == Method::standard) {
               const M m = tm & (b.s >= thr);
