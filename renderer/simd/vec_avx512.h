@@ -62,29 +62,18 @@ inline void store_lanes(int (&ix)[W], I idx) {
 // 32-bit gathers: p + idx * Scale bytes.
 template <int Scale> inline I gather32(const void* p, I idx) { return {_mm512_i32gather_epi32(idx.v, p, Scale)}; }
 
-// One 64-bit word per lane at p[idx]: lo = bits 0-31 of each lane's word, hi = bits 32-63.
-// Sixteen scalar loads and inserts, not two vpgatherdq: AMD's gathers are microcoded, and the
-// loads measured 7% faster for the whole redundant-layout frame (Table 1 scene, preint d=0.9).
-inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) {
+// One 64-bit word per lane at byte offset Scale * idx from p: lo = bits 0-31 of each lane's
+// word, hi = bits 32-63. Sixteen scalar loads and inserts, not two vpgatherdq: AMD's gathers are
+// microcoded, and the loads measured 7% faster for the whole redundant-layout frame (Table 1
+// scene, preint d=0.9).
+template <int Scale>
+inline void load64_lanes(const void* p, I idx, I& lo, I& hi) {
   alignas(64) int ix[16];
   store_lanes(ix, idx);
-  auto pair = [&](int l) { return _mm_insert_epi64(_mm_cvtsi64_si128(int64_t(p[ix[l]])), int64_t(p[ix[l + 1]]), 1); };
-  auto quad = [&](int l) { return _mm256_inserti128_si256(_mm256_castsi128_si256(pair(l)), pair(l + 2), 1); };
-  __m512i a = _mm512_inserti64x4(_mm512_castsi256_si512(quad(0)), quad(4), 1);
-  __m512i b = _mm512_inserti64x4(_mm512_castsi256_si512(quad(8)), quad(12), 1);
-  const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
-  const __m512i odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
-  lo.v = _mm512_permutex2var_epi32(a, even, b);
-  hi.v = _mm512_permutex2var_epi32(a, odd, b);
-}
-
-// Two adjacent 32-bit words per lane: lo = p[idx], hi = p[idx + 1] (gather64()'s loads).
-inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
-  alignas(64) int ix[16];
-  store_lanes(ix, idx);
+  const unsigned char* base = static_cast<const unsigned char*>(p);
   auto w = [&](int l) {
     int64_t v;
-    __builtin_memcpy(&v, p + ix[l], 8);
+    __builtin_memcpy(&v, base + ptrdiff_t(ix[l]) * Scale, 8);
     return v;
   };
   auto pair = [&](int l) { return _mm_insert_epi64(_mm_cvtsi64_si128(w(l)), w(l + 1), 1); };
@@ -96,6 +85,12 @@ inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
   lo.v = _mm512_permutex2var_epi32(a, even, b);
   hi.v = _mm512_permutex2var_epi32(a, odd, b);
 }
+
+// p[idx] per lane, split into lo and hi.
+inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) { load64_lanes<8>(p, idx, lo, hi); }
+
+// Two adjacent 32-bit words per lane: lo = p[idx], hi = p[idx + 1].
+inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) { load64_lanes<4>(p, idx, lo, hi); }
 
 // Loads each lane's 8 consecutive floats at t + 4 idx (table entries idx and idx+1, 32 bytes)
 // and transposes them: out[c][lane] = t[4 idx[lane] + c]. Cheaper than 8 float gathers.
