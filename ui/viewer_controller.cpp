@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "builtin_look.h"
 #include "io/image_io.h"
 #include "io/paraview_tf.h"
 #include "render_settings.h"
@@ -108,6 +109,10 @@ void ViewerController::install(LoadedVolume v) {
     tf_.set_threshold(std::nullopt, false);
     arcball_.reset();
   }
+  // A built-in designed to be lit (builtin:knot, the first view) turns shading on; a session
+  // applied below sets its own.
+  if (auto look = builtin_look(v.volume->volume()); look && look->shade && !options_.shading.on)
+    set_shading_enabled(scene_params_, options_, true);
   volume_ = std::move(v);
   apply_layout_mode();
   histogram_ = volume_->histogram, histogram_window_ = volume_->window;
@@ -139,6 +144,11 @@ void ViewerController::apply_preset(int index) {
   if (!volume_) return;
   preset_ = index;
   apply_tf_preset(tf_, index, volume_->default_tf);
+  // The CT presets carry lighting, as Slicer's do (tf_presets.h).
+  if (apply_preset_lighting(options_.shading, index)) {
+    set_shading_enabled(scene_params_, options_, options_.shading.on);
+    request_dirty_ = true;
+  }
 }
 
 void ViewerController::set_layout_mode(LayoutMode m) {
