@@ -43,6 +43,18 @@ inline float alpha_four_lines(float x) {
   return std::clamp(a, 0.0f, 1.0f);
 }
 
+// e^r for |r| <= ln(2)/2 by its degree-6 Taylor polynomial in Horner's order (one_minus_exp_neg,
+// lighting.h exp2_neg; the SIMD kernels' exp_poly6_v() multiplies in the same order).
+inline float exp_poly6(float r) {
+  float p = 1.0f / 720.0f;
+  p = p * r + 1.0f / 120.0f;
+  p = p * r + 1.0f / 24.0f;
+  p = p * r + 1.0f / 6.0f;
+  p = p * r + 0.5f;
+  p = p * r + 1.0f;
+  return p * r + 1.0f;
+}
+
 // 1 - exp(-x) for x >= 0, absolute error below 1e-6 (the kernels' alpha where the exact
 // exponential is wanted: preint-exact, and every method's partial last segment): Cody-Waite
 // reduction by ln 2 and a degree-6 Taylor polynomial on |r| <= ln(2)/2; exactly 0 at x = 0.
@@ -52,13 +64,7 @@ inline float one_minus_exp_neg(float x) {
   const float y = std::max(0.0f - x, -87.0f);
   const float n = std::nearbyint(y * 1.44269504088896341f);
   const float r = (y - n * 0.693359375f) - n * -2.12194440e-4f;
-  float p = 1.0f / 720.0f;
-  p = p * r + 1.0f / 120.0f;
-  p = p * r + 1.0f / 24.0f;
-  p = p * r + 1.0f / 6.0f;
-  p = p * r + 0.5f;
-  p = p * r + 1.0f;
-  p = p * r + 1.0f;
+  const float p = exp_poly6(r);
   const uint32_t bits = uint32_t(int32_t(n) + 127) << 23;
   float two_n;
   std::memcpy(&two_n, &bits, sizeof two_n);

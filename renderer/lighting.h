@@ -15,6 +15,7 @@
 #include <cstring>
 #include <string>
 
+#include "alpha.h"
 #include "camera.h"
 
 namespace tauview {
@@ -73,13 +74,7 @@ inline float exp2_neg(float y) {
   y = std::max(y, -126.0f);
   const float n = std::nearbyint(y);
   const float r = (y - n) * 0.693147180559945f;
-  float q = 1.0f / 720.0f;
-  q = q * r + 1.0f / 120.0f;
-  q = q * r + 1.0f / 24.0f;
-  q = q * r + 1.0f / 6.0f;
-  q = q * r + 0.5f;
-  q = q * r + 1.0f;
-  q = q * r + 1.0f;
+  const float q = exp_poly6(r);
   const uint32_t bits = uint32_t(int32_t(n) + 127) << 23;
   float two_n;
   std::memcpy(&two_n, &bits, sizeof two_n);

@@ -416,21 +416,8 @@ void tile_reference(const KernelContext& c, const Tile& tile, float* out, TileSt
       for (int a = 0; a < 3; ++a) ov[a] = (o[a] - c.box_min[a]) / c.spacing[a], dv[a] = d[a] / c.spacing[a];
       double t_in, t_out;
       double col[3] = {0, 0, 0}, trans = 1;
-      bool hit = intersect_box(ov, dv, n, t_in, t_out);
-      if (hit && c.opts.piece) {  // the integral over this piece's own box only
-        const RenderOptions::Piece& pc = *c.opts.piece;
-        for (int a = 0; a < 3 && hit; ++a) {
-          const double lo = (pc.own_lo[a] - c.box_min[a]) / c.spacing[a], hi = (pc.own_hi[a] - c.box_min[a]) / c.spacing[a];
-          if (std::abs(dv[a]) < 1e-300) {
-            hit = ov[a] >= lo && ov[a] < hi;
-            continue;
-          }
-          double t1 = (lo - ov[a]) / dv[a], t2 = (hi - ov[a]) / dv[a];
-          if (t1 > t2) std::swap(t1, t2);
-          t_in = std::max(t_in, t1), t_out = std::min(t_out, t2);
-          hit = t_out > t_in;
-        }
-      }
+      // With a piece, the integral over its own box only.
+      const bool hit = intersect_box(ov, dv, n, t_in, t_out) && clip_to_piece(c, ov, dv, t_in, t_out);
       if (hit) {
         double len = t_out - t_in;
         stats.nominal += len / c.step;

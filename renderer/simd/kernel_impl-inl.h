@@ -192,22 +192,44 @@ inline F alpha_four_lines_v(F x) {
   return vmin(vmax(r, fset(0.0f)), fset(1.0f));
 }
 
-// one_minus_exp_neg() of alpha.h on W lanes: the same float operations in the same order.
-inline F one_minus_exp_neg_v(F x) {
-  F y = vmax(fset(0.0f) - x, fset(-87.0f));
-  F n = round_near(y * fset(1.44269504088896341f));
-  F r = (y - n * fset(0.693359375f)) - n * fset(-2.12194440e-4f);
+// alpha.h exp_poly6(): e^r by its degree-6 Taylor polynomial, Horner's order.
+inline F exp_poly6_v(F r) {
   F p = fset(1.0f / 720.0f);
   p = p * r + fset(1.0f / 120.0f);
   p = p * r + fset(1.0f / 24.0f);
   p = p * r + fset(1.0f / 6.0f);
   p = p * r + fset(0.5f);
   p = p * r + fset(1.0f);
-  p = p * r + fset(1.0f);
+  return p * r + fset(1.0f);
+}
+
+// one_minus_exp_neg() of alpha.h on W lanes: the same float operations in the same order.
+inline F one_minus_exp_neg_v(F x) {
+  F y = vmax(fset(0.0f) - x, fset(-87.0f));
+  F n = round_near(y * fset(1.44269504088896341f));
+  F r = (y - n * fset(0.693359375f)) - n * fset(-2.12194440e-4f);
+  F p = exp_poly6_v(r);
   F two_n = as_f(shl23(trunc_i(n) + iset(127)));
   return fset(1.0f) - p * two_n;
 }
 
+
+// full_lookup() of a 2D table (preint-full's, or its back-weighted companion) for each lane:
+// front s_front picks the rows, back s_back the columns, bilinear between them.
+struct FullCell {
+  I row;
+  F fi, fj;
+};
+inline FullCell full_cell_v(F s_front, F s_back, I size2, I vsize) {
+  const I i = imin(trunc_i(s_front), size2), j = imin(trunc_i(s_back), size2);
+  return {i * vsize + j, s_front - to_f(i), s_back - to_f(j)};
+}
+__attribute__((always_inline)) inline void full_lerp_v(const float* t, const FullCell& q, I vsize, F e[4]) {
+  F r0[8], r1[8];
+  rows8(t, q.row, r0);
+  rows8(t, q.row + vsize, r1);
+  for (int ch = 0; ch < 4; ++ch) e[ch] = lerpv(lerpv(r0[ch], r0[ch + 4], q.fj), lerpv(r1[ch], r1[ch + 4], q.fj), q.fi);
+}
 
 // classify_segment()'s alpha of a pre-integrated segment of optical depth x, by method
 // (preint-full reaches it only for its partial last segment).
@@ -496,161 +518,186 @@ void setup_packet(const KernelContext& c, const uint8_t* empty, int px0, int py0
 
 // [SECTION] Packet loop
 
-template <Method Mth, Store S>
-void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, float* out, TileStats& stats) {
-  const Consts k = make_consts(c);
-  const F step = fset(c.step), ert = fset(c.ert), thr = fset(c.threshold);
-  const F one = fset(1.0f), zero = fset(0.0f);
-  const I size2 = iset(kt.size - 2), vsize = iset(kt.size), ione = iset(1);
+// The frame both packet loops share (run_tile, run_tile_shaded): the packets of a tile, the
+// rays of one as vectors, its compositing state and the lanes of its partial last segment.
+
+// Front-to-back compositing state of a packet's lanes (RayState on W lanes).
+struct PacketAccum {
+  F r = fset(0.0f), g = fset(0.0f), b = fset(0.0f), trans = fset(1.0f);
+  void add(M m, F er, F eg, F eb, F ea) {
+    r = sel(m, r + trans * er, r);
+    g = sel(m, g + trans * eg, g);
+    b = sel(m, b + trans * eb, b);
+    trans = sel(m, trans * (fset(1.0f) - ea), trans);
+  }
+};
+
+// A set-up packet's rays: origins, directions, t0 and sample range k0..kend per lane.
+struct PacketRays {
+  unsigned live;
+  F ox, oy, oz, dx, dy, dz, t0;
+  I k0, kend;
+  explicit PacketRays(const PacketSetup& ps)
+      : live(ps.live), ox(fload(ps.ox)), oy(fload(ps.oy)), oz(fload(ps.oz)), dx(fload(ps.dx)), dy(fload(ps.dy)),
+        dz(fload(ps.dz)), t0(fload(ps.t0)), k0(iload(ps.k0)), kend(iload(ps.k1)) {}
+  // The point at parameter t of each lane's ray.
+  void at(F t, F& x, F& y, F& z) const { x = ox + t * dx, y = oy + t * dy, z = oz + t * dz; }
+};
+
+// trace_tail()'s lanes: live and not terminated, whose span reaches k_full, with a partial last
+// segment.
+inline M tail_lanes(const PacketSetup& ps, const PacketRays& ray, F trans, F ert) {
+  const I k_full = iload(ps.k_full);
+  return andnot(trans < ert, from_bits(ray.live) & (ray.kend <= k_full) & (k_full <= ray.kend) &
+                                 (fset(0.0f) < fload(ps.tail)));
+}
+
+// Every packet of the tile: set up (not at all when the ESS coverage clears its block), its live
+// lanes traced by trace(ps, ray, samples) -> PacketAccum, its pixels written (premultiplied
+// colour, opacity 1 - translucency).
+template <class Trace>
+inline void for_each_packet(const KernelContext& c, const KernelTables& kt, const Tile& tile, float* out,
+                            TileStats& stats, Trace&& trace) {
   PacketSetup ps;
   alignas(64) float res_r[W], res_g[W], res_b[W], res_t[W];
   uint64_t samples = 0;
   double nominal = 0;
-  const int width = c.out_w;
-  // Only the redundant layouts (8x or 16x the plain bytes) gained from it when measured; for
-  // plain volumes the four corner rows would need four prefetches per lane, which cost more.
-  const bool prefetch = (S == Store::red8 || S == Store::red16) &&
-                        uint64_t(c.nx) * uint64_t(c.ny) * uint64_t(c.nz) * kCellBytes<S> > kPrefetchBytes;
-
   for (int py0 = tile.y0; py0 < tile.y1; py0 += kPacketH)
     for (int px0 = tile.x0; px0 < tile.x1; px0 += kPacketW) {
       if (!c.opts.nominal && block_is_clear(c, px0, py0)) ps.live = 0;  // no ray needs setting up
       else if (c.camera.ortho) setup_packet<true>(c, kt.empty, px0, py0, tile, ps);
       else setup_packet<false>(c, kt.empty, px0, py0, tile, ps);
-      const unsigned live = ps.live;
       if (c.opts.nominal)
         for (int l = 0; l < W; ++l) nominal += ps.nominal[l];
-      F cr = zero, cg = zero, cb = zero, trans = one, s_prev = zero;
-      if (live) {
-        const F vox = fload(ps.ox), voy = fload(ps.oy), voz = fload(ps.oz);
-        const F vdx = fload(ps.dx), vdy = fload(ps.dy), vdz = fload(ps.dz), vt0 = fload(ps.t0);
-        const I kend = iload(ps.k1);
-        I kk = iload(ps.k0);
-        M act = from_bits(live);
-        auto sample_k = [&](I ki) {
-          F t = vt0 + to_f(ki) * step;
-          return sample_v<S>(k, vox + t * vdx, voy + t * vdy, voz + t * vdz);
-        };
-        // Redundant volumes far larger than the caches: the gathers wait on memory, so touch
-        // each lane's cell a few samples ahead (x86 has no prefetching gather).
-        auto prefetch_ahead = [&](I ki, unsigned lanes) {
-          const F t = vt0 + to_f(ki) * step;
-          alignas(64) int ix[W];
-          istore(ix, cell_index_v<S>(k, vox + t * vdx, voy + t * vdy, voz + t * vdz));
-          const char* base = static_cast<const char*>(k.data);
-          for (int l = 0; l < W; ++l)
-            if (lanes >> l & 1u) __builtin_prefetch(base + size_t(ix[l]) * kCellBytes<S>);
-        };
-        auto composite = [&](M m, F er, F eg, F eb, F ea) {
-          cr = sel(m, cr + trans * er, cr);
-          cg = sel(m, cg + trans * eg, cg);
-          cb = sel(m, cb + trans * eb, cb);
-          trans = sel(m, trans * (one - ea), trans);
-        };
-        s_prev = sample_k(kk);
-        samples += unsigned(__builtin_popcount(live));
-        SummedRead rp;  // the summed-table read of s_prev, when prev_read
-        bool prev_read = false;
-        // Software-pipelined by one sample: the gathers of sample k + 1 are issued before
-        // segment k is classified and composited, so their latency overlaps that work (the
-        // positions depend only on k; lanes past their end read clamped, unused positions).
-        F s_next = sample_k(kk + ione);
-        bool prefetch_now = false;
-        for (;;) {
-          kk = kk + ione;
-          act = act & (kk <= kend);
-          if (!any(act)) break;
-          // Every other sample: at d <= 1 a lane's cell (and cache line) mostly changes every
-          // few samples, and half the prefetches made the large scene 4% faster.
-          prefetch_now = !prefetch_now;
-          if (prefetch && prefetch_now) prefetch_ahead(kk + iset(kPrefetchAhead), bits(act));
-          const F s = s_next;
-          s_next = sample_k(kk + ione);
-          samples += unsigned(__builtin_popcount(bits(act)));
-          if constexpr (Mth == Method::standard) {
-            const M m = act & (s >= thr);
-            if (any(m)) {
-              F e[4];
-              table_lerp_v(kt.point, size2, s, e);
-              composite(m, e[0], e[1], e[2], e[3]);
-            }
-          } else {
-            const F smax = vmax(s_prev, s), smin = vmin(s_prev, s);
-            const M m = act & (smax >= thr);
-            if (any(m)) {
-              if constexpr (Mth == Method::preint_full) {
-                // full_lookup(): front = previous sample (rows), back = current (columns).
-                I i = imin(trunc_i(s_prev), size2), j = imin(trunc_i(s), size2);
-                F fi = s_prev - to_f(i), fj = s - to_f(j);
-                I row = i * vsize + j;
-                F r0[8], r1[8];
-                rows8(kt.full, row, r0);
-                rows8(kt.full, row + vsize, r1);
-                F e[4];
-                for (int ch = 0; ch < 4; ++ch)
-                  e[ch] = lerpv(lerpv(r0[ch], r0[ch + 4], fj), lerpv(r1[ch], r1[ch + 4], fj), fi);
-                composite(m, e[0], e[1], e[2], e[3]);
-              } else {
-                if (!prev_read) summed_read_v(kt.summed, size2, s_prev, rp);
-                SummedRead rc;
-                summed_read_v(kt.summed, size2, s, rc);
-                F e[4];
-                preint_pair_v(rp, rc, s_prev, s, size2, e);
-                rp = rc, prev_read = true;
-                composite(m, e[0], e[1], e[2], segment_alpha_v<Mth>(e[3]));
-              }
-            } else {
-              prev_read = false;  // the table work was skipped: s has no read to carry
-            }
-          }
-          s_prev = sel(act, s, s_prev);
-          act = andnot(trans < ert, act);
-        }
-        {
-          // trace_tail(): the partial last segment (fraction `tail` of a step, ending at the exit
-          // point) of the lanes whose span reaches k_full and that are not terminated.
-          const F tail = fload(ps.tail);
-          const I k_full = iload(ps.k_full);
-          const M tm = andnot(trans < ert, from_bits(live) & (kend <= k_full) & (k_full <= kend) & (zero < tail));
-          if (any(tm)) {
-            const F tt = fload(ps.t_tail);
-            const F s = sample_v<S>(k, vox + tt * vdx, voy + tt * vdy, voz + tt * vdz);
-            samples += unsigned(__builtin_popcount(bits(tm)));
-            if constexpr (Mth == Method::standard) {
-              const M m = tm & (s >= thr);
-              if (any(m)) {
-                F ct[4];
-                table_lerp_v(kt.color_tau, size2, s, ct);
-                const F alpha = one_minus_exp_neg_v(ct[3] * tail);
-                composite(m, ct[0] * alpha, ct[1] * alpha, ct[2] * alpha, alpha);
-              }
-            } else {
-              const F smax = vmax(s_prev, s);
-              const M m = tm & (smax >= thr);
-              if (any(m)) {
-                SummedRead rs_prev, rs;
-                summed_read_v(kt.summed, size2, s_prev, rs_prev);
-                summed_read_v(kt.summed, size2, s, rs);
-                F e[4];
-                preint_pair_v(rs_prev, rs, s_prev, s, size2, e);
-                composite(m, e[0] * tail, e[1] * tail, e[2] * tail, segment_alpha_v<Mth>(e[3] * tail));
-              }
-            }
-          }
-        }
-      }
-      fstore(res_r, cr), fstore(res_g, cg), fstore(res_b, cb), fstore(res_t, trans);
+      const PacketAccum acc = ps.live ? trace(ps, PacketRays(ps), samples) : PacketAccum{};
+      fstore(res_r, acc.r), fstore(res_g, acc.g), fstore(res_b, acc.b), fstore(res_t, acc.trans);
       for (int l = 0; l < W; ++l) {
         const int px = px0 + l % kPacketW, py = py0 + l / kPacketW;
         if (px >= tile.x1 || py >= tile.y1) continue;
-        RayState st;
-        st.r = res_r[l], st.g = res_g[l], st.b = res_b[l], st.trans = res_t[l];
-        float* p = out + (size_t(py) * size_t(width) + size_t(px)) * 4;
-        p[0] = st.r, p[1] = st.g, p[2] = st.b, p[3] = 1.0f - st.trans;
+        float* p = out + (size_t(py) * size_t(c.out_w) + size_t(px)) * 4;
+        p[0] = res_r[l], p[1] = res_g[l], p[2] = res_b[l], p[3] = 1.0f - res_t[l];
       }
     }
   stats.samples += samples;
   stats.nominal += nominal;
+}
+
+template <Method Mth, Store S>
+void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, float* out, TileStats& stats) {
+  const Consts k = make_consts(c);
+  const F step = fset(c.step), ert = fset(c.ert), thr = fset(c.threshold);
+  const F zero = fset(0.0f);
+  const I size2 = iset(kt.size - 2), vsize = iset(kt.size), ione = iset(1);
+  // Only the redundant layouts (8x or 16x the plain bytes) gained from it when measured; for
+  // plain volumes the four corner rows would need four prefetches per lane, which cost more.
+  const bool prefetch = (S == Store::red8 || S == Store::red16) &&
+                        uint64_t(c.nx) * uint64_t(c.ny) * uint64_t(c.nz) * kCellBytes<S> > kPrefetchBytes;
+
+  for_each_packet(c, kt, tile, out, stats, [&](const PacketSetup& ps, const PacketRays& ray, uint64_t& samples) {
+    const unsigned live = ray.live;
+    PacketAccum acc;
+    I kk = ray.k0;
+    M act = from_bits(live);
+    F s_prev = zero;
+    auto sample_k = [&](I ki) {
+      F t = ray.t0 + to_f(ki) * step;
+      return sample_v<S>(k, ray.ox + t * ray.dx, ray.oy + t * ray.dy, ray.oz + t * ray.dz);
+    };
+    // Redundant volumes far larger than the caches: the gathers wait on memory, so touch
+    // each lane's cell a few samples ahead (x86 has no prefetching gather).
+    auto prefetch_ahead = [&](I ki, unsigned lanes) {
+      const F t = ray.t0 + to_f(ki) * step;
+      alignas(64) int ix[W];
+      istore(ix, cell_index_v<S>(k, ray.ox + t * ray.dx, ray.oy + t * ray.dy, ray.oz + t * ray.dz));
+      const char* base = static_cast<const char*>(k.data);
+      for (int l = 0; l < W; ++l)
+        if (lanes >> l & 1u) __builtin_prefetch(base + size_t(ix[l]) * kCellBytes<S>);
+    };
+    s_prev = sample_k(kk);
+    samples += unsigned(__builtin_popcount(live));
+    SummedRead rp;  // the summed-table read of s_prev, when prev_read
+    bool prev_read = false;
+    // Software-pipelined by one sample: the gathers of sample k + 1 are issued before
+    // segment k is classified and composited, so their latency overlaps that work (the
+    // positions depend only on k; lanes past their end read clamped, unused positions).
+    F s_next = sample_k(kk + ione);
+    bool prefetch_now = false;
+    for (;;) {
+      kk = kk + ione;
+      act = act & (kk <= ray.kend);
+      if (!any(act)) break;
+      // Every other sample: at d <= 1 a lane's cell (and cache line) mostly changes every
+      // few samples, and half the prefetches made the large scene 4% faster.
+      prefetch_now = !prefetch_now;
+      if (prefetch && prefetch_now) prefetch_ahead(kk + iset(kPrefetchAhead), bits(act));
+      const F s = s_next;
+      s_next = sample_k(kk + ione);
+      samples += unsigned(__builtin_popcount(bits(act)));
+      if constexpr (Mth == Method::standard) {
+        const M m = act & (s >= thr);
+        if (any(m)) {
+          F e[4];
+          table_lerp_v(kt.point, size2, s, e);
+          acc.add(m, e[0], e[1], e[2], e[3]);
+        }
+      } else {
+        const F smax = vmax(s_prev, s), smin = vmin(s_prev, s);
+        const M m = act & (smax >= thr);
+        if (any(m)) {
+          if constexpr (Mth == Method::preint_full) {
+            // full_lookup(): front = previous sample (rows), back = current (columns).
+            F e[4];
+            full_lerp_v(kt.full, full_cell_v(s_prev, s, size2, vsize), vsize, e);
+            acc.add(m, e[0], e[1], e[2], e[3]);
+          } else {
+            if (!prev_read) summed_read_v(kt.summed, size2, s_prev, rp);
+            SummedRead rc;
+            summed_read_v(kt.summed, size2, s, rc);
+            F e[4];
+            preint_pair_v(rp, rc, s_prev, s, size2, e);
+            rp = rc, prev_read = true;
+            acc.add(m, e[0], e[1], e[2], segment_alpha_v<Mth>(e[3]));
+          }
+        } else {
+          prev_read = false;  // the table work was skipped: s has no read to carry
+        }
+      }
+      s_prev = sel(act, s, s_prev);
+      act = andnot(acc.trans < ert, act);
+    }
+    {
+      // trace_tail(): the partial last segment (fraction `tail` of a step, ending at the exit
+      // point) of the lanes whose span reaches k_full and that are not terminated.
+      const F tail = fload(ps.tail);
+      const M tm = tail_lanes(ps, ray, acc.trans, ert);
+      if (any(tm)) {
+        const F tt = fload(ps.t_tail);
+        const F s = sample_v<S>(k, ray.ox + tt * ray.dx, ray.oy + tt * ray.dy, ray.oz + tt * ray.dz);
+        samples += unsigned(__builtin_popcount(bits(tm)));
+        if constexpr (Mth == Method::standard) {
+          const M m = tm & (s >= thr);
+          if (any(m)) {
+            F ct[4];
+            table_lerp_v(kt.color_tau, size2, s, ct);
+            const F alpha = one_minus_exp_neg_v(ct[3] * tail);
+            acc.add(m, ct[0] * alpha, ct[1] * alpha, ct[2] * alpha, alpha);
+          }
+        } else {
+          const F smax = vmax(s_prev, s);
+          const M m = tm & (smax >= thr);
+          if (any(m)) {
+            SummedRead rs_prev, rs;
+            summed_read_v(kt.summed, size2, s_prev, rs_prev);
+            summed_read_v(kt.summed, size2, s, rs);
+            F e[4];
+            preint_pair_v(rs_prev, rs, s_prev, s, size2, e);
+            acc.add(m, e[0] * tail, e[1] * tail, e[2] * tail, segment_alpha_v<Mth>(e[3] * tail));
+          }
+        }
+      }
+    }
+    return acc;
+  });
 }
 
 template <Method Mth>

@@ -98,14 +98,7 @@ inline F exp2_neg_v(F y) {
   y = vmax(y, fset(-126.0f));
   const F n = round_near(y);
   const F r = (y - n) * fset(0.693147180559945f);
-  F q = fset(1.0f / 720.0f);
-  q = q * r + fset(1.0f / 120.0f);
-  q = q * r + fset(1.0f / 24.0f);
-  q = q * r + fset(1.0f / 6.0f);
-  q = q * r + fset(0.5f);
-  q = q * r + fset(1.0f);
-  q = q * r + fset(1.0f);
-  return q * as_f(shl23(trunc_i(n) + iset(127)));
+  return exp_poly6_v(r) * as_f(shl23(trunc_i(n) + iset(127)));
 }
 
 // lighting.h log2_pos().
@@ -185,198 +178,158 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
   const LightV L = make_light_v(c.light);
   const bool constant = c.opts.shading.segments == SegmentLighting::constant;
   const F step = fset(c.step), ert = fset(c.ert), thr = fset(c.threshold);
-  const F one = fset(1.0f), zero = fset(0.0f), half = fset(0.5f);
+  const F half = fset(0.5f);
   const I size2 = iset(kt.size - 2), vsize = iset(kt.size), ione = iset(1);
-  PacketSetup ps;
-  alignas(64) float res_r[W], res_g[W], res_b[W], res_t[W];
-  uint64_t samples = 0;
-  double nominal = 0;
-  const int width = c.out_w;
-  for (int py0 = tile.y0; py0 < tile.y1; py0 += kPacketH)
-    for (int px0 = tile.x0; px0 < tile.x1; px0 += kPacketW) {
-      if (!c.opts.nominal && block_is_clear(c, px0, py0)) ps.live = 0;
-      else if (c.camera.ortho) setup_packet<true>(c, kt.empty, px0, py0, tile, ps);
-      else setup_packet<false>(c, kt.empty, px0, py0, tile, ps);
-      const unsigned live = ps.live;
-      if (c.opts.nominal)
-        for (int l = 0; l < W; ++l) nominal += ps.nominal[l];
-      F cr = zero, cg = zero, cb = zero, trans = one;
-      if (live) {
-        const F vox = fload(ps.ox), voy = fload(ps.oy), voz = fload(ps.oz);
-        const F vdx = fload(ps.dx), vdy = fload(ps.dy), vdz = fload(ps.dz), vt0 = fload(ps.t0);
-        const I kend = iload(ps.k1);
-        I kk = iload(ps.k0);
-        M act = from_bits(live);
-        // Samples get their gradient (grad_v) and are lit (light_v) only when a segment they
-        // end is classified: most samples of a frame lie in segments the threshold skips.
-        auto sample_at = [&](F x, F y, F z, LitV& o) { sample_grad_v<S>(k, x, y, z, o); };
-        auto sample_k = [&](I ki, LitV& o) {
-          const F t = vt0 + to_f(ki) * step;
-          sample_at(vox + t * vdx, voy + t * vdy, voz + t * vdz, o);
-        };
-        auto light = [&](LitV& o) {
-          grad_v<S>(o);
-          light_v(L, o.g, o.D, o.S);
-        };
-        auto composite = [&](M m, F er, F eg, F eb, F ea) {
-          cr = sel(m, cr + trans * er, cr);
-          cg = sel(m, cg + trans * eg, cg);
-          cb = sel(m, cb + trans * eb, cb);
-          trans = sel(m, trans * (one - ea), trans);
-        };
-        // The segment's end lighting: per sample (interpolated; f is lit unless f_done, b is
-        // lit here), or from the gradient sum (f has its gradient when f_done).
-        auto ends = [&](LitV& f, bool f_done, LitV& b, F& Df, F& Db, F& Sf, F& Sb) {
-          if (constant) {
-            if (!f_done) grad_v<S>(f);
-            grad_v<S>(b);
-            const F g[3] = {f.g[0] + b.g[0], f.g[1] + b.g[1], f.g[2] + b.g[2]};
-            light_v(L, g, Df, Sf);
-            Db = Df, Sb = Sf;
-          } else {
-            if (!f_done) light(f);
-            light(b);
-            Df = f.D, Db = b.D, Sf = f.S, Sb = b.S;
-          }
-        };
-        // Three samples in rotation (previous, current, next), never copied: a sample is a
-        // dozen vectors.
-        LitV buf[3];
-        LitV *pp = &buf[0], *pc = &buf[1], *pn = &buf[2];
-        sample_k(kk, *pc);
-        samples += unsigned(__builtin_popcount(live));
-        SummedRead rp;  // summed-table read of prev.s, when prev_read
-        F mp[4];        // its moment-table read
-        bool prev_read = false;
-        bool prev_done = false;  // prev has its gradient (and, interpolated, its lighting)
-        sample_k(kk + ione, *pn);  // pipelined by one sample, as the unshaded loop
-        for (;;) {
-          kk = kk + ione;
-          act = act & (kk <= kend);
-          if (!any(act)) break;
-          LitV* const spent = pp;
-          pp = pc, pc = pn, pn = spent;  // the active lanes' previous sample is the last current one
-          LitV &prev = *pp, &cur = *pc;
-          sample_k(kk + ione, *pn);
-          samples += unsigned(__builtin_popcount(bits(act)));
-          const F s = cur.s;
-          if constexpr (Mth == Method::standard) {
-            const M m = act & (s >= thr);
-            if (any(m)) {
-              light(cur);
-              F e[4];
-              table_lerp_v(kt.point, size2, s, e);
-              composite(m, e[0] * cur.D + e[3] * cur.S, e[1] * cur.D + e[3] * cur.S, e[2] * cur.D + e[3] * cur.S,
-                        e[3]);
-            }
-          } else {
-            const F smax = vmax(prev.s, s);
-            const M m = act & (smax >= thr);
-            if (any(m)) {
-              F Df, Db, Sf, Sb;
-              ends(prev, prev_done, cur, Df, Db, Sf, Sb);
-              prev_done = true;
-              if constexpr (Mth == Method::preint_full) {
-                I i = imin(trunc_i(prev.s), size2), j = imin(trunc_i(s), size2);
-                F fi = prev.s - to_f(i), fj = s - to_f(j);
-                I row = i * vsize + j;
-                F r0[8], r1[8];
-                rows8(kt.full, row, r0);
-                rows8(kt.full, row + vsize, r1);
-                F e[4];
-                for (int ch = 0; ch < 4; ++ch)
-                  e[ch] = lerpv(lerpv(r0[ch], r0[ch + 4], fj), lerpv(r1[ch], r1[ch + 4], fj), fi);
-                if (kt.full_back) {
-                  F q0[8], q1[8], kb[4];
-                  rows8(kt.full_back, row, q0);
-                  rows8(kt.full_back, row + vsize, q1);
-                  for (int ch = 0; ch < 4; ++ch)
-                    kb[ch] = lerpv(lerpv(q0[ch], q0[ch + 4], fj), lerpv(q1[ch], q1[ch + 4], fj), fi);
-                  const F spec = Sf * (e[3] - kb[3]) + Sb * kb[3];
-                  composite(m, (e[0] - kb[0]) * Df + kb[0] * Db + spec, (e[1] - kb[1]) * Df + kb[1] * Db + spec,
-                            (e[2] - kb[2]) * Df + kb[2] * Db + spec, e[3]);
-                } else {
-                  const F D = (Df + Db) * half, Sm = (Sf + Sb) * half;
-                  composite(m, e[0] * D + e[3] * Sm, e[1] * D + e[3] * Sm, e[2] * D + e[3] * Sm, e[3]);
-                }
-              } else {
-                if (!prev_read) {
-                  summed_read_v(kt.summed, size2, prev.s, rp);
-                  table_lerp_v(kt.moment, size2, prev.s, mp);
-                }
-                SummedRead rc;
-                F mc[4];
-                summed_read_v(kt.summed, size2, s, rc);
-                table_lerp_v(kt.moment, size2, s, mc);
-                F A[4];
-                preint_pair_v(rp, rc, prev.s, s, size2, A);
-                const F alpha = segment_alpha_v<Mth>(A[3]);
-                F o[3];
-                lit_preint_v(A, mp, mc, prev.s, s, alpha, Df, Db, Sf, Sb, nullptr, o);
-                rp = rc, prev_read = true;
-                for (int ch = 0; ch < 4; ++ch) mp[ch] = mc[ch];
-                composite(m, o[0], o[1], o[2], alpha);
-              }
-            } else {
-              prev_read = false, prev_done = false;
-            }
-          }
-          act = andnot(trans < ert, act);
+  for_each_packet(c, kt, tile, out, stats, [&](const PacketSetup& ps, const PacketRays& ray, uint64_t& samples) {
+    const unsigned live = ray.live;
+    PacketAccum acc;
+    I kk = ray.k0;
+    M act = from_bits(live);
+    // Samples get their gradient (grad_v) and are lit (light_v) only when a segment they
+    // end is classified: most samples of a frame lie in segments the threshold skips.
+    auto sample_at = [&](F x, F y, F z, LitV& o) { sample_grad_v<S>(k, x, y, z, o); };
+    auto sample_k = [&](I ki, LitV& o) {
+      const F t = ray.t0 + to_f(ki) * step;
+      sample_at(ray.ox + t * ray.dx, ray.oy + t * ray.dy, ray.oz + t * ray.dz, o);
+    };
+    auto light = [&](LitV& o) {
+      grad_v<S>(o);
+      light_v(L, o.g, o.D, o.S);
+    };
+    // The segment's end lighting: per sample (interpolated; f is lit unless f_done, b is
+    // lit here), or from the gradient sum (f has its gradient when f_done).
+    auto ends = [&](LitV& f, bool f_done, LitV& b, F& Df, F& Db, F& Sf, F& Sb) {
+      if (constant) {
+        if (!f_done) grad_v<S>(f);
+        grad_v<S>(b);
+        const F g[3] = {f.g[0] + b.g[0], f.g[1] + b.g[1], f.g[2] + b.g[2]};
+        light_v(L, g, Df, Sf);
+        Db = Df, Sb = Sf;
+      } else {
+        if (!f_done) light(f);
+        light(b);
+        Df = f.D, Db = b.D, Sf = f.S, Sb = b.S;
+      }
+    };
+    // Three samples in rotation (previous, current, next), never copied: a sample is a
+    // dozen vectors.
+    LitV buf[3];
+    LitV *pp = &buf[0], *pc = &buf[1], *pn = &buf[2];
+    sample_k(kk, *pc);
+    samples += unsigned(__builtin_popcount(live));
+    SummedRead rp;  // summed-table read of prev.s, when prev_read
+    F mp[4];        // its moment-table read
+    bool prev_read = false;
+    bool prev_done = false;  // prev has its gradient (and, interpolated, its lighting)
+    sample_k(kk + ione, *pn);  // pipelined by one sample, as the unshaded loop
+    for (;;) {
+      kk = kk + ione;
+      act = act & (kk <= ray.kend);
+      if (!any(act)) break;
+      LitV* const spent = pp;
+      pp = pc, pc = pn, pn = spent;  // the active lanes' previous sample is the last current one
+      LitV &prev = *pp, &cur = *pc;
+      sample_k(kk + ione, *pn);
+      samples += unsigned(__builtin_popcount(bits(act)));
+      const F s = cur.s;
+      if constexpr (Mth == Method::standard) {
+        const M m = act & (s >= thr);
+        if (any(m)) {
+          light(cur);
+          F e[4];
+          table_lerp_v(kt.point, size2, s, e);
+          acc.add(m, e[0] * cur.D + e[3] * cur.S, e[1] * cur.D + e[3] * cur.S, e[2] * cur.D + e[3] * cur.S,
+                    e[3]);
         }
-        {
-          // trace_tail_shaded().
-          const F tail = fload(ps.tail);
-          const I k_full = iload(ps.k_full);
-          const M tm = andnot(trans < ert, from_bits(live) & (kend <= k_full) & (k_full <= kend) & (zero < tail));
-          if (any(tm)) {
-            const F tt = fload(ps.t_tail);
-            LitV b, prev;
-            sample_at(vox + tt * vdx, voy + tt * vdy, voz + tt * vdz, b);
-            // The segment's front, the lanes' last sample k_full (= kend): sampled again, since
-            // the loop's rotation reused its buffer once the lane stopped.
-            if constexpr (Mth != Method::standard) sample_k(kend, prev);
-            samples += unsigned(__builtin_popcount(bits(tm)));
-            if constexpr (Mth == Method::standard) {
-              const M m = tm & (b.s >= thr);
-              if (any(m)) {
-                light(b);
-                F ct[4];
-                table_lerp_v(kt.color_tau, size2, b.s, ct);
-                const F alpha = one_minus_exp_neg_v(ct[3] * tail);
-                const F er = ct[0] * alpha, eg = ct[1] * alpha, eb = ct[2] * alpha;
-                composite(m, er * b.D + alpha * b.S, eg * b.D + alpha * b.S, eb * b.D + alpha * b.S, alpha);
-              }
+      } else {
+        const F smax = vmax(prev.s, s);
+        const M m = act & (smax >= thr);
+        if (any(m)) {
+          F Df, Db, Sf, Sb;
+          ends(prev, prev_done, cur, Df, Db, Sf, Sb);
+          prev_done = true;
+          if constexpr (Mth == Method::preint_full) {
+            const FullCell cell = full_cell_v(prev.s, s, size2, vsize);
+            F e[4];
+            full_lerp_v(kt.full, cell, vsize, e);
+            if (kt.full_back) {
+              F kb[4];
+              full_lerp_v(kt.full_back, cell, vsize, kb);
+              const F spec = Sf * (e[3] - kb[3]) + Sb * kb[3];
+              acc.add(m, (e[0] - kb[0]) * Df + kb[0] * Db + spec, (e[1] - kb[1]) * Df + kb[1] * Db + spec,
+                        (e[2] - kb[2]) * Df + kb[2] * Db + spec, e[3]);
             } else {
-              const M m = tm & (vmax(prev.s, b.s) >= thr);
-              if (any(m)) {
-                SummedRead r0, r1;
-                summed_read_v(kt.summed, size2, prev.s, r0);
-                summed_read_v(kt.summed, size2, b.s, r1);
-                F m0[4], m1[4], A[4];
-                table_lerp_v(kt.moment, size2, prev.s, m0);
-                table_lerp_v(kt.moment, size2, b.s, m1);
-                preint_pair_v(r0, r1, prev.s, b.s, size2, A);
-                const F alpha = segment_alpha_v<Mth>(A[3] * tail);
-                F Df, Db, Sf, Sb;
-                ends(prev, false, b, Df, Db, Sf, Sb);  // prev's lanes may have stopped before its lighting
-                F o[3];
-                lit_preint_v(A, m0, m1, prev.s, b.s, alpha, Df, Db, Sf, Sb, &tail, o);
-                composite(m, o[0], o[1], o[2], alpha);
-              }
+              const F D = (Df + Db) * half, Sm = (Sf + Sb) * half;
+              acc.add(m, e[0] * D + e[3] * Sm, e[1] * D + e[3] * Sm, e[2] * D + e[3] * Sm, e[3]);
             }
+          } else {
+            if (!prev_read) {
+              summed_read_v(kt.summed, size2, prev.s, rp);
+              table_lerp_v(kt.moment, size2, prev.s, mp);
+            }
+            SummedRead rc;
+            F mc[4];
+            summed_read_v(kt.summed, size2, s, rc);
+            table_lerp_v(kt.moment, size2, s, mc);
+            F A[4];
+            preint_pair_v(rp, rc, prev.s, s, size2, A);
+            const F alpha = segment_alpha_v<Mth>(A[3]);
+            F o[3];
+            lit_preint_v(A, mp, mc, prev.s, s, alpha, Df, Db, Sf, Sb, nullptr, o);
+            rp = rc, prev_read = true;
+            for (int ch = 0; ch < 4; ++ch) mp[ch] = mc[ch];
+            acc.add(m, o[0], o[1], o[2], alpha);
           }
+        } else {
+          prev_read = false, prev_done = false;
         }
       }
-      fstore(res_r, cr), fstore(res_g, cg), fstore(res_b, cb), fstore(res_t, trans);
-      for (int l = 0; l < W; ++l) {
-        const int px = px0 + l % kPacketW, py = py0 + l / kPacketW;
-        if (px >= tile.x1 || py >= tile.y1) continue;
-        float* p = out + (size_t(py) * size_t(width) + size_t(px)) * 4;
-        p[0] = res_r[l], p[1] = res_g[l], p[2] = res_b[l], p[3] = 1.0f - res_t[l];
+      act = andnot(acc.trans < ert, act);
+    }
+    {
+      // trace_tail_shaded().
+      const F tail = fload(ps.tail);
+      const M tm = tail_lanes(ps, ray, acc.trans, ert);
+      if (any(tm)) {
+        const F tt = fload(ps.t_tail);
+        LitV b, prev;
+        sample_at(ray.ox + tt * ray.dx, ray.oy + tt * ray.dy, ray.oz + tt * ray.dz, b);
+        // The segment's front, the lanes' last sample k_full (= kend): sampled again, since
+        // the loop's rotation reused its buffer once the lane stopped.
+        if constexpr (Mth != Method::standard) sample_k(ray.kend, prev);
+        samples += unsigned(__builtin_popcount(bits(tm)));
+        if constexpr (Mth == Method::standard) {
+          const M m = tm & (b.s >= thr);
+          if (any(m)) {
+            light(b);
+            F ct[4];
+            table_lerp_v(kt.color_tau, size2, b.s, ct);
+            const F alpha = one_minus_exp_neg_v(ct[3] * tail);
+            const F er = ct[0] * alpha, eg = ct[1] * alpha, eb = ct[2] * alpha;
+            acc.add(m, er * b.D + alpha * b.S, eg * b.D + alpha * b.S, eb * b.D + alpha * b.S, alpha);
+          }
+        } else {
+          const M m = tm & (vmax(prev.s, b.s) >= thr);
+          if (any(m)) {
+            SummedRead r0, r1;
+            summed_read_v(kt.summed, size2, prev.s, r0);
+            summed_read_v(kt.summed, size2, b.s, r1);
+            F m0[4], m1[4], A[4];
+            table_lerp_v(kt.moment, size2, prev.s, m0);
+            table_lerp_v(kt.moment, size2, b.s, m1);
+            preint_pair_v(r0, r1, prev.s, b.s, size2, A);
+            const F alpha = segment_alpha_v<Mth>(A[3] * tail);
+            F Df, Db, Sf, Sb;
+            ends(prev, false, b, Df, Db, Sf, Sb);  // prev's lanes may have stopped before its lighting
+            F o[3];
+            lit_preint_v(A, m0, m1, prev.s, b.s, alpha, Df, Db, Sf, Sb, &tail, o);
+            acc.add(m, o[0], o[1], o[2], alpha);
+          }
+        }
       }
     }
-  stats.samples += samples;
-  stats.nominal += nominal;
+    return acc;
+  });
 }
 
 template <Method Mth>
