@@ -65,6 +65,7 @@ RenderLoop::~RenderLoop() {
     stop_ = true;
     refine_gen_.fetch_add(1);
     release_gen_.fetch_add(1);
+    stop_gen_.fetch_add(1);
   }
   wake_.notify_all();
   thread_.join();
@@ -294,7 +295,10 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
     std::shared_ptr<Frame> frame = pool.acquire(w, h);
     // Moves do not cancel a governed frame (at 120 Hz input none would finish); a release or a
     // change without an interaction does: refinement of the view then starts at once.
-    const CancelToken cancel{&loop.release_gen_, release_gen};
+    // A frame at full quality is not cancelled by a release: it is the final image when the
+    // view is the released one (the governor off, or a view that fits the budget).
+    const bool full = w == fw && h == fh && choice.step_factor <= 1;
+    const CancelToken cancel = full ? CancelToken{&loop.stop_gen_, 0} : CancelToken{&loop.release_gen_, release_gen};
     const auto t = std::chrono::steady_clock::now();
     out.stats = renderer_for(o).render(*scene, v.camera, o, *frame, &cancel);
     out.render_ms = ms_since(t);
@@ -434,6 +438,9 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       const bool due = now + next_ms - last_shown > kRefineChunkMs || (shown_stride && stride < shown_stride) ||
                        shown_stride == 0;
       if (!sharp || !due) continue;
+      // Input that came during the chunk: composing (and converting) an image of a view being
+      // left would only delay the cancel.
+      if (cancel.cancelled()) return loop.count_cancel();
       std::shared_ptr<Frame> shown = pool.acquire(fw, fh);
       image.compose(*shown);
       DisplayFrame f = out;

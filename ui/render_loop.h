@@ -124,8 +124,10 @@ class RenderLoop {
   std::function<void()> on_publish_;
   const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::atomic<uint64_t> refine_gen_{0};  // bumped by input: cancels refinement
-  // Bumped by a release, set_view and shutdown: cancels a governed frame in flight.
+  // Bumped by a release, set_view and shutdown: cancels a governed frame in flight (one at
+  // full quality only at shutdown, stop_gen_: it may be the final image).
   std::atomic<uint64_t> release_gen_{0};
+  std::atomic<uint64_t> stop_gen_{0};
   std::atomic<uint64_t> cancelled_{0};
   mutable std::mutex mutex_;
   mutable std::condition_variable wake_, done_;
