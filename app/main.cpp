@@ -20,7 +20,7 @@ void print_usage() {
       "       tauview convert IN OUT.nrrd|.mha     save any readable volume\n"
       "VOLUME is a file (raw needs --dims and --type unless named NAME_XxYxZ_TYPE.raw; .gz is read\n"
       "through zlib) or builtin:NAME\n"
-      "(builtin:knot, builtin:nested-spheres, builtin:marschner-lobb, builtin:ramp).\n"
+      "(builtin:nested-spheres, builtin:marschner-lobb, builtin:ramp, builtin:knot).\n"
       "Run 'tauview COMMAND --help' for the options of a command.\n");
 }
 

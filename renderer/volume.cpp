@@ -228,7 +228,9 @@ Volume make_knot(int n) {
 
 }  // namespace
 
-std::vector<std::string> builtin_names() { return {"knot", "nested-spheres", "marschner-lobb", "ramp"}; }
+// knot last: the viewer's File > Built-in volumes menu keeps the older entries where they were
+// (tests/e2e/viewer_e2e.sh clicks them by position).
+std::vector<std::string> builtin_names() { return {"nested-spheres", "marschner-lobb", "ramp", "knot"}; }
 
 Volume make_builtin(const std::string& name) {
   if (name == "marschner-lobb") return generate(name, 64, marschner_lobb);

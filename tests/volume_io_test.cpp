@@ -161,7 +161,7 @@ TEST(Builtins, AreKnownAndWellFormed) {
     ValueRange r = value_range(v);
     EXPECT_LT(r.min, r.max) << n;
   }
-  EXPECT_NE(message([] { load_volume("builtin:nope", {}); }).find("known: knot, nested-spheres"), std::string::npos);
+  EXPECT_NE(message([] { load_volume("builtin:nope", {}); }).find("known: nested-spheres, marschner-lobb, ramp, knot"), std::string::npos);
   Volume ml = make_builtin("marschner-lobb");
   EXPECT_EQ(ml.dims, (std::array<int, 3>{64, 64, 64}));
 }
