@@ -73,7 +73,7 @@ void Parser::flag(const std::string& name, const std::string& help, std::functio
   app_->add_flag_callback(name, std::move(set), help);
 }
 
-void Parser::on_session(std::function<void(const Session&)> apply) { session_hooks_.push_back(std::move(apply)); }
+void Parser::on_session(std::function<void(const Settings&)> apply) { session_hooks_.push_back(std::move(apply)); }
 
 std::string Parser::help() const { return app_->help(); }
 
@@ -202,7 +202,8 @@ int read_threads(const std::string& text) {
   return n;
 }
 
-void add_volume_options(Parser& p, RawOptions& raw) {
+void add_volume_options(Parser& p, Settings& s) {
+  RawOptions& raw = s.raw;
   p.option("--dims", "X,Y,Z", "raw volume dimensions (default: from a name_XxYxZ_type.raw file name)",
            [&raw](const std::string& v) { raw.dims = parse_dims(v, "--dims"); });
   p.option("--type", "T", "raw sample type: uint8 | uint16 | int16 | float32",
@@ -212,53 +213,51 @@ void add_volume_options(Parser& p, RawOptions& raw) {
     raw.big_endian = v == "big";
   });
   p.option("--spacing", "SX,SY,SZ", "voxel spacing (default 1,1,1 or the file's)", [&raw](const std::string& v) {
-    Vec3 s = parse_vec3(v, "--spacing");
-    if (!(s.x > 0 && s.y > 0 && s.z > 0)) throw Error("--spacing: each spacing must be positive");
-    raw.spacing = s;
+    Vec3 sp = parse_vec3(v, "--spacing");
+    if (!(sp.x > 0 && sp.y > 0 && sp.z > 0)) throw Error("--spacing: each spacing must be positive");
+    raw.spacing = sp;
   });
-  p.on_session([&raw](const Session& s) {
-    if (s.raw.dims) raw.dims = s.raw.dims, raw.type = s.raw.type, raw.big_endian = s.raw.big_endian;
-    if (s.raw.spacing) raw.spacing = s.raw.spacing;
-  });
+  p.on_session([&s](const Settings& ses) { s.volume = ses.volume, s.raw = ses.raw; });
 }
 
-void add_scene_options(Parser& p, SceneOptions& s) {
+void add_scene_options(Parser& p, Settings& s) {
+  SceneSettings& sc = s.scene;
   p.option("--tf", "FILE", "transfer function JSON or ParaView preset (default: derived from the volume)",
-           [&s](const std::string& v) { s.tf_path = v; });
+           [&s](const std::string& v) { s.tf_path = v, s.tf.reset(); });
   p.option("--method", "M", "preint-full (default) | standard | preint (= paper) | preint-simple | preint-exact | reference",
-           [&s](const std::string& v) { s.method = parse_method(v); });
-  p.option("--step", "D", "sample distance d in world units (default 0.5)", [&s](const std::string& v) {
-    s.step = to_double(v, "step");
-    if (!(s.step >= 1e-3 && s.step <= 1e3)) throw Error("--step must be between 0.001 and 1000");
+           [&sc](const std::string& v) { sc.method = parse_method(v); });
+  p.option("--step", "D", "sample distance d in world units (default 0.5)", [&sc](const std::string& v) {
+    sc.step = to_double(v, "step");
+    if (!(sc.step >= 1e-3 && sc.step <= 1e3)) throw Error("--step must be between 0.001 and 1000");
   });
   p.option("--threshold", "T", "skip segments with s_max below this data value (0 = off)",
-           [&s](const std::string& v) { s.threshold = read_threshold(v); });
+           [&sc](const std::string& v) { sc.threshold = read_threshold(v); });
   p.option("--ert", "E", "early ray termination translucency (default 0.004, 0 = off)",
-           [&s](const std::string& v) { s.ert = read_ert(v); });
+           [&s](const std::string& v) { s.engine.ert = read_ert(v); });
   p.option("--range", "LO,HI", "data window mapped onto the table (default: type range / value range)",
-           [&s](const std::string& v) {
+           [&sc](const std::string& v) {
              auto c = v.find(',');
              if (c == std::string::npos) throw Error("--range: expected lo,hi");
              DataWindow w{to_double(v.substr(0, c), "range"), to_double(v.substr(c + 1), "range")};
              if (!(w.hi > w.lo)) throw Error("--range: lo must be below hi");
-             s.range = w;
+             sc.window = w;
            });
   p.option("--table-size", "N", "summed table entries: 256 | 1024 | 4096",
-           [&s](const std::string& v) { s.table_size = read_table_size(v); });
-  p.flag("--no-ess", "disable empty-space skipping", [&s] { s.ess = false; });
-  p.on_session([&s](const Session& ses) {
-    s.tf = ses.tf;
-    s.method = ses.method, s.step = ses.step, s.threshold = ses.threshold, s.ert = ses.ert;
-    s.range = ses.window, s.table_size = ses.table_size, s.ess = ses.ess;
+           [&sc](const std::string& v) { sc.table_size = read_table_size(v); });
+  p.flag("--no-ess", "disable empty-space skipping", [&s] { s.engine.ess = false; });
+  p.on_session([&s](const Settings& ses) {
+    s.tf_path = ses.tf_path, s.tf = ses.tf, s.scene = ses.scene;
+    s.engine.ert = ses.engine.ert, s.engine.ess = ses.engine.ess;
   });
 }
 
-void add_camera_options(Parser& p, CameraOptions& c) {
+void add_camera_options(Parser& p, Settings& s) {
+  CameraSettings& c = s.camera;
   p.option("--azimuth", "DEG", "camera azimuth in degrees (0 = on +z)", [&c](const std::string& v) {
-    c.orbit.azimuth_deg = to_double(v, "azimuth"), c.angles_given = true;
+    c.orbit.azimuth_deg = to_double(v, "azimuth"), c.orientation.reset();
   });
   p.option("--elevation", "DEG", "camera elevation in degrees", [&c](const std::string& v) {
-    c.orbit.elevation_deg = to_double(v, "elevation"), c.angles_given = true;
+    c.orbit.elevation_deg = to_double(v, "elevation"), c.orientation.reset();
   });
   p.option("--zoom", "Z", "magnification (default 1: bounding sphere fills the view)", [&c](const std::string& v) {
     c.orbit.zoom = to_double(v, "zoom");
@@ -269,30 +268,42 @@ void add_camera_options(Parser& p, CameraOptions& c) {
     if (!(c.orbit.fov_deg > 0 && c.orbit.fov_deg < 180)) throw Error("--fov must be between 0 and 180 degrees");
   });
   p.flag("--ortho", "orthographic projection", [&c] { c.orbit.ortho = true; });
-  p.on_session([&c](const Session& s) {
-    c.orbit.zoom = s.view.zoom, c.orbit.fov_deg = s.view.fov_deg, c.orbit.ortho = s.view.ortho;
-    c.view = s.view;
+  p.option("--pan", "X,Y", "shift the view, in units of its height (default 0,0)", [&c](const std::string& v) {
+    auto k = v.find(',');
+    if (k == std::string::npos) throw Error("--pan: expected x,y");
+    c.orbit.pan_x = to_double(v.substr(0, k), "pan"), c.orbit.pan_y = to_double(v.substr(k + 1), "pan");
+  });
+  p.option("--orientation", "W,X,Y,Z", "camera orientation as a quaternion (a session's; wins over the angles)",
+           [&c](const std::string& v) {
+             std::array<double, 4> q{};
+             size_t pos = 0;
+             for (int i = 0; i < 4; ++i) {
+               size_t k = v.find(',', pos);
+               if ((i < 3) != (k != std::string::npos)) throw Error("--orientation: expected w,x,y,z");
+               q[size_t(i)] = to_double(v.substr(pos, k == std::string::npos ? std::string::npos : k - pos), "orientation");
+               pos = k + 1;
+             }
+             double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+             if (!(n > 1e-6)) throw Error("--orientation must be a non-zero quaternion");
+             c.orientation = q;
+           });
+  p.on_session([&c](const Settings& ses) { c = ses.camera; });
+}
+
+void add_engine_options(Parser& p, Settings& s) {
+  EngineSettings& e = s.engine;
+  p.option("--threads", "N", "render threads (default: all cores)",
+           [&e](const std::string& v) { e.threads = read_threads(v); });
+  p.option("--isa", "ISA", "scalar | sse4 | avx2 | avx512 | auto", [&e](const std::string& v) { e.isa = parse_isa(v); });
+  p.option("--layout", "L", "voxel layout: plain | redundant",
+           [&e](const std::string& v) { e.layout = parse_layout(v); });
+  p.on_session([&e](const Settings& ses) {
+    e.threads = ses.engine.threads, e.isa = ses.engine.isa, e.layout = ses.engine.layout;
   });
 }
 
-Camera read_camera(const CameraOptions& c, double radius) {
-  if (c.view && !c.angles_given) {
-    ViewState v = *c.view;  // orientation and pan from the session; zoom, fov, ortho as read
-    v.zoom = c.orbit.zoom, v.fov_deg = c.orbit.fov_deg, v.ortho = c.orbit.ortho;
-    return camera_from_view(v, radius);
-  }
-  return orbit_camera(c.orbit, radius);
-}
-
-void add_engine_options(Parser& p, RenderOptions& o) {
-  p.option("--threads", "N", "render threads (default: all cores)",
-           [&o](const std::string& v) { o.threads = read_threads(v); });
-  p.option("--isa", "ISA", "scalar | sse4 | avx2 | avx512 | auto", [&o](const std::string& v) { o.isa = parse_isa(v); });
-  p.option("--layout", "L", "voxel layout: plain | redundant",
-           [&o](const std::string& v) { o.layout = parse_layout(v); });
-}
-
-void add_shading_options(Parser& p, Shading& s) {
+void add_shading_options(Parser& p, Settings& set) {
+  Shading& s = set.shading;
   p.flag("--shade", "gradient lighting (Blinn-Phong, two-sided; off by default)", [&s] { s.on = true; });
   auto coeff = [&p](const char* name, const char* help, double& out) {
     p.option(name, "K", help, [&out, name](const std::string& v) {
@@ -314,14 +325,81 @@ void add_shading_options(Parser& p, Shading& s) {
   p.option("--gradient-opacity", "LO,HI|off",
            "scale opacity by the gradient magnitude: 0 at LO, 1 from HI (data units per world unit; default off)",
            [&s](const std::string& v) { parse_gradient_opacity(v, s); });
-  p.on_session([&s](const Session& ses) { s = ses.shading; });
+  p.on_session([&s](const Settings& ses) { s = ses.shading; });
 }
 
-TransferFunction load_tf_or_default(const std::optional<std::string>& path, const Volume& v) {
-  return path ? load_any_tf(*path, &v) : default_tf(v);
+void add_governor_options(Parser& p, Settings& s) {
+  p.option("--target-fps", "FPS", "the frame-time governor's target while interacting: 15 | 30 (default) | 60",
+           [&s](const std::string& v) {
+             s.target_fps = to_double(v, "target-fps");
+             if (s.target_fps != 15 && s.target_fps != 30 && s.target_fps != 60)
+               throw Error("--target-fps must be 15, 30 or 60");
+           });
+  p.on_session([&s](const Settings& ses) { s.target_fps = ses.target_fps; });
 }
 
-TransferFunction load_tf_or_default(const SceneOptions& s, const Volume& v) {
+void add_settings_options(Parser& p, Settings& s) {
+  add_volume_options(p, s);
+  add_scene_options(p, s);
+  add_camera_options(p, s);
+  add_engine_options(p, s);
+  add_shading_options(p, s);
+  add_governor_options(p, s);
+}
+
+std::vector<std::string> settings_to_args(const Settings& s) {
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  std::vector<std::string> a;
+  auto opt = [&a](const char* name, const std::string& v) { a.push_back(name), a.push_back(v); };
+  if (!s.volume.empty()) a.push_back(s.volume);
+  const RawOptions& r = s.raw;
+  if (r.dims) opt("--dims", std::to_string((*r.dims)[0]) + "," + std::to_string((*r.dims)[1]) + "," + std::to_string((*r.dims)[2]));
+  opt("--type", sample_type_name(r.type));
+  opt("--endian", r.big_endian ? "big" : "little");
+  if (r.spacing) opt("--spacing", num(r.spacing->x) + "," + num(r.spacing->y) + "," + num(r.spacing->z));
+  if (s.tf_path) opt("--tf", *s.tf_path);
+  const SceneSettings& sc = s.scene;
+  opt("--method", method_name(sc.method));
+  opt("--step", num(sc.step));
+  opt("--threshold", sc.threshold ? num(*sc.threshold) : "0");
+  if (sc.window) opt("--range", num(sc.window->lo) + "," + num(sc.window->hi));
+  opt("--table-size", std::to_string(sc.table_size));
+  const OrbitParams& o = s.camera.orbit;
+  opt("--azimuth", num(o.azimuth_deg));
+  opt("--elevation", num(o.elevation_deg));
+  // After the angles, which drop an orientation.
+  if (s.camera.orientation) {
+    const auto& q = *s.camera.orientation;
+    opt("--orientation", num(q[0]) + "," + num(q[1]) + "," + num(q[2]) + "," + num(q[3]));
+  }
+  opt("--zoom", num(o.zoom));
+  opt("--fov", num(o.fov_deg));
+  if (o.ortho) a.push_back("--ortho");
+  opt("--pan", num(o.pan_x) + "," + num(o.pan_y));
+  const EngineSettings& e = s.engine;
+  opt("--ert", num(double(e.ert)));
+  if (!e.ess) a.push_back("--no-ess");
+  if (e.threads > 0) opt("--threads", std::to_string(e.threads));  // 0: all cores, the default
+  opt("--isa", isa_name(e.isa));
+  if (e.layout) opt("--layout", layout_name(*e.layout));
+  const Shading& l = s.shading;
+  if (l.on) a.push_back("--shade");
+  opt("--ambient", num(l.ambient));
+  opt("--diffuse", num(l.diffuse));
+  opt("--specular", num(l.specular));
+  opt("--specular-power", num(l.specular_power));
+  opt("--light", l.headlight ? std::string("head") : "fixed:" + num(l.light_azimuth) + "," + num(l.light_elevation));
+  opt("--segment-lighting", segment_lighting_name(l.segments));
+  opt("--gradient-opacity", l.gradient_opacity ? num(l.gradient_lo) + "," + num(l.gradient_hi) : std::string("off"));
+  opt("--target-fps", num(s.target_fps));
+  return a;
+}
+
+TransferFunction load_tf_or_default(const Settings& s, const Volume& v) {
   if (s.tf_path) return load_any_tf(*s.tf_path, &v);
   if (s.tf) return *s.tf;
   return default_tf(v);

@@ -9,9 +9,10 @@
 //   p.flag("--frame-log", "print one line per frame", [&s] { s.frame_log = true; });
 //
 // That one declaration gives the option its name, its --help line (the help is generated from
-// it) and the code that checks the value and stores it in the command's settings struct. A
-// setting that a session file also holds gets one more line in the group's p.on_session() hook;
-// the session's values are applied before the explicit options, so the command line wins.
+// it) and the code that checks the value and stores it in the command's settings. The settings
+// shared by the commands, the session file and the viewer are one struct (app/settings/
+// settings.h, which says what adding one takes); a --session file replaces them before the
+// explicit options are read, so the command line wins.
 // Errors from the read code are tauview::Error with the option's name ("--step must be ...").
 #pragma once
 
@@ -25,6 +26,7 @@
 
 #include "camera.h"
 #include "session.h"
+#include "settings.h"
 #include "io/volume_io.h"
 #include "render.h"
 #include "tables.h"
@@ -53,7 +55,7 @@ class Parser {
   // An option without a value.
   void flag(const std::string& name, const std::string& help, std::function<void()> set);
   // Runs with the --session file's settings before any explicit option is read.
-  void on_session(std::function<void(const Session&)> apply);
+  void on_session(std::function<void(const Settings&)> apply);
 
   // Returns false when --help was asked for (the help is printed on stdout; exit 0).
   // Throws Error for unknown options, missing values and bad values.
@@ -61,11 +63,11 @@ class Parser {
   std::string help() const;
 
   std::vector<std::string> positional;  // VOLUME... and other operands
-  std::optional<Session> session;       // from --session FILE
+  std::optional<Settings> session;      // from --session FILE
 
  private:
   std::unique_ptr<CLI::App> app_;
-  std::vector<std::function<void(const Session&)>> session_hooks_;
+  std::vector<std::function<void(const Settings&)>> session_hooks_;
 };
 
 // "X,Y,Z" positive integers / "a,b,c" finite numbers. Throw Error naming `what`.
@@ -84,47 +86,33 @@ std::optional<double> read_threshold(const std::string& text);  // 0 = off
 int read_threads(const std::string& text);
 
 // [SECTION] Option groups shared by render, bench, info, convert and the viewer
+//
+// Each group reads into the one Settings (settings.h) and takes the --session file's values for
+// its part first.
 
-// --dims --type --endian --spacing (and the session's raw settings).
-void add_volume_options(Parser& p, RawOptions& raw);
-
-struct SceneOptions {
-  std::optional<std::string> tf_path;
-  std::optional<TransferFunction> tf;  // from --session (--tf wins, see load_tf_or_default)
-  // The best quality per millisecond the bench measured (README, "Classification methods").
-  Method method = Method::preint_full;
-  double step = 0.5;
-  std::optional<double> threshold;
-  float ert = 0.004f;
-  std::optional<DataWindow> range;
-  int table_size = 256;
-  bool ess = true;
-};
+// --dims --type --endian --spacing
+void add_volume_options(Parser& p, Settings& s);
 // --tf --method --step --threshold --ert --range --table-size --no-ess
-void add_scene_options(Parser& p, SceneOptions& s);
-
-struct CameraOptions {
-  OrbitParams orbit;
-  bool angles_given = false;       // --azimuth or --elevation
-  std::optional<ViewState> view;   // the session's camera
-};
-// --azimuth --elevation --zoom --fov --ortho
-void add_camera_options(Parser& p, CameraOptions& c);
-// The session's camera (quaternion) unless --azimuth or --elevation is given; else orbit_camera.
-Camera read_camera(const CameraOptions& c, double radius);
-
+void add_scene_options(Parser& p, Settings& s);
+// --azimuth --elevation --zoom --fov --ortho --pan --orientation. An explicit --azimuth or
+// --elevation drops the session's orientation (an orbit camera again).
+void add_camera_options(Parser& p, Settings& s);
 // --threads --isa --layout
-void add_engine_options(Parser& p, RenderOptions& o);
-
+void add_engine_options(Parser& p, Settings& s);
 // --shade --ambient --diffuse --specular --specular-power --light --segment-lighting
-// --gradient-opacity (and the session's lighting). Setting a coefficient or the light alone does not turn shading on.
-void add_shading_options(Parser& p, Shading& s);
+// --gradient-opacity. Setting a coefficient or the light alone does not turn shading on.
+void add_shading_options(Parser& p, Settings& s);
+// --target-fps (15, 30 or 60)
+void add_governor_options(Parser& p, Settings& s);
+// Every group above: all of Settings but the volume (the operand) and an inline TF.
+void add_settings_options(Parser& p, Settings& s);
 
-// Loads the TF from the path (our JSON or a ParaView preset, see paraview_tf.h), or the volume's
-// default TF.
-TransferFunction load_tf_or_default(const std::optional<std::string>& path, const Volume& v);
+// The command-line form of s for add_settings_options (with the volume as the operand first):
+// parsing it gives s back, but for s.tf, which has no option (a session's or the viewer's TF).
+std::vector<std::string> settings_to_args(const Settings& s);
+
 // --tf, else the session's TF, else the volume's default.
-TransferFunction load_tf_or_default(const SceneOptions& s, const Volume& v);
+TransferFunction load_tf_or_default(const Settings& s, const Volume& v);
 
 // A console progress bar on stderr for loading: drawn only when stderr is a terminal and the
 // load has taken longer than a moment; the line is cleared when the object goes away, so errors

@@ -49,8 +49,10 @@ int cmd_bench(const std::vector<std::string>& argv) {
   bench::BenchConfig c;
   bool json = false;
   std::optional<std::string> report;
-  cli::CameraOptions cam;
-  cam.orbit = c.orbit;  // the bench's camera defaults differ from render's (elevation 20)
+  // The options shared with render read into the one settings model (settings.h); the bench's
+  // own defaults differ (elevation 20, threshold 32) and it renders every method and d.
+  Settings set;
+  set.camera.orbit = c.orbit;
   bool interactive = false, threshold_given = false;
   double target_fps = 30;
   p.option("--scene", "S", "table1 (default) | large | all | interactive (the viewer's render loop, docs/viewer.md)",
@@ -105,9 +107,9 @@ int cmd_bench(const std::vector<std::string>& argv) {
            [&](const std::string& v) { report = v; });
   p.flag("--no-sweep", "skip the d sweep (trade-off curve)", [&] { c.sweep = false; });
   p.flag("--quiet", "no progress lines on stderr", [&] { c.log = nullptr; });
-  cli::add_volume_options(p, c.raw);
-  cli::add_camera_options(p, cam);
-  cli::add_shading_options(p, c.shading);
+  cli::add_volume_options(p, set);
+  cli::add_camera_options(p, set);
+  cli::add_shading_options(p, set);
   p.option("--threads", "N", "render threads (default: all cores)",
            [&](const std::string& v) { c.threads = cli::read_threads(v); });
   p.option("--isa", "ISA", "scalar | sse4 | avx2 | avx512 | auto (default auto = best available)",
@@ -119,14 +121,16 @@ int cmd_bench(const std::vector<std::string>& argv) {
   // --session FILE: its volume, read options, TF, threshold, ERT, zoom, fov, projection and table
   // size become the table1 scene's (explicit options still win); its method, d and orientation
   // do not apply (the bench renders every method and d over an orbit).
-  p.on_session([&](const Session& s) {
-    c.volume = s.volume, c.tf_value = s.tf, c.ert = s.ert, c.table_size = s.table_size;
-    if (s.threshold) c.threshold = s.threshold;  // a session without one keeps the bench's 32
+  p.on_session([&](const Settings& s) {
+    c.volume = s.volume, c.tf_value = s.tf, c.ert = s.engine.ert, c.table_size = s.scene.table_size;
+    if (s.tf_path) c.tf = s.tf_path;
+    if (s.scene.threshold) c.threshold = s.scene.threshold;  // a session without one keeps the bench's 32
   });
   if (!p.parse(argv)) return 0;
   if (!p.positional.empty())
     throw Error("bench takes no positional arguments (use --volume), got '" + p.positional[0] + "'");
-  c.orbit = cam.orbit;  // azimuth = the first view
+  c.raw = set.raw, c.shading = set.shading;
+  c.orbit = set.camera.orbit;  // azimuth = the first view
   if (interactive) return run_interactive(c, threshold_given && c.threshold, target_fps, json);
   if (report) {
     std::error_code ec;

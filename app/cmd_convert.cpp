@@ -13,10 +13,11 @@ namespace tauview {
 int cmd_convert(const std::vector<std::string>& argv) {
   cli::Parser p("tauview convert", "IN OUT.nrrd|OUT.mha [options]");
   bool compress = false, quiet = false;
-  RawOptions raw;
+  Settings set;  // the volume options of the one settings model (settings.h)
+  RawOptions& raw = set.raw;
   p.flag("--compress", "gzip (NRRD) or zlib (MHA) compressed data", [&] { compress = true; });
   p.flag("--quiet", "print nothing on success", [&] { quiet = true; });
-  cli::add_volume_options(p, raw);
+  cli::add_volume_options(p, set);
   if (!p.parse(argv)) return 0;
   // With --session and only OUT given, IN is the session's volume.
   if (p.session && p.positional.size() == 1) p.positional.insert(p.positional.begin(), p.session->volume);

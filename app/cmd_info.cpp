@@ -11,8 +11,9 @@ namespace tauview {
 
 int cmd_info(const std::vector<std::string>& argv) {
   cli::Parser p("tauview info", "VOLUME... [options]");
-  RawOptions raw;
-  cli::add_volume_options(p, raw);
+  Settings set;  // the volume options of the one settings model (settings.h)
+  RawOptions& raw = set.raw;
+  cli::add_volume_options(p, set);
   if (!p.parse(argv)) return 0;
   if (p.positional.empty() && p.session) p.positional.push_back(p.session->volume);
   if (p.positional.empty()) throw Error("info needs at least one VOLUME");

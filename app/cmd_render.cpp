@@ -21,45 +21,40 @@ bool ends_with(const std::string& s, const std::string& e) {
 int cmd_render(const std::vector<std::string>& argv) {
   cli::Parser p("tauview render", "VOLUME -o OUT.png|OUT.pfm [options]");
   std::optional<std::string> out;
-  RenderOptions opts;
+  std::array<int, 2> size{256, 256};
   std::array<float, 3> bg{0, 0, 0};
   bool stats = false;
-  RawOptions raw;
-  cli::SceneOptions so;
-  cli::CameraOptions cam;
+  Settings set;
   p.option("-o,--output", "FILE", "output image: .png (8-bit) or .pfm (float)", [&](const std::string& v) { out = v; });
-  p.option("--size", "WxH", "image size W or WxH (default 256)", [&](const std::string& v) {
-    auto s = cli::to_size(v, "size");
-    opts.width = s[0], opts.height = s[1];
-  });
+  p.option("--size", "WxH", "image size W or WxH (default 256)", [&](const std::string& v) { size = cli::to_size(v, "size"); });
   p.option("--background", "R,G,B", "background colour in [0, 1] (default 0,0,0)",
            [&](const std::string& v) { bg = cli::to_rgb(v, "background"); });
   p.flag("--stats", "print render time and sample counts", [&] { stats = true; });
-  cli::add_volume_options(p, raw);
-  cli::add_scene_options(p, so);
-  cli::add_camera_options(p, cam);
-  cli::add_engine_options(p, opts);
-  cli::add_shading_options(p, opts.shading);
+  cli::add_volume_options(p, set);
+  cli::add_scene_options(p, set);
+  cli::add_camera_options(p, set);
+  cli::add_engine_options(p, set);
+  cli::add_shading_options(p, set);
   if (!p.parse(argv)) return 0;
   if (p.positional.empty() && p.session) p.positional.push_back(p.session->volume);
   if (p.positional.size() != 1) throw Error("render needs exactly one VOLUME (a file or builtin:NAME)");
   if (!out) throw Error("render needs -o OUT.png or -o OUT.pfm");
   const bool pfm = ends_with(*out, ".pfm");
   if (!pfm && !ends_with(*out, ".png")) throw Error(*out + ": output must end in .png or .pfm");
-  opts.method = so.method;
-  opts.ert = so.ert;
-  opts.ess = so.ess;
+  set.volume = p.positional[0];
+  RenderOptions opts = render_options_for(set);
+  opts.width = size[0], opts.height = size[1];
 
   Volume vol;
   {
-    cli::ConsoleProgress bar("loading " + p.positional[0]);
-    vol = load_volume(p.positional[0], raw, bar.callback());
+    cli::ConsoleProgress bar("loading " + set.volume);
+    vol = load_volume(set.volume, set.raw, bar.callback());
   }
-  TransferFunction tf = cli::load_tf_or_default(so, vol);
+  TransferFunction tf = cli::load_tf_or_default(set, vol);
   double radius = vol.bounding_radius();
   auto pv = std::make_shared<PreparedVolume>(std::move(vol));
-  Scene scene = make_scene(pv, tf, so.method, so.step, so.threshold, so.range, so.table_size, opts.shading.on);
-  Camera camera = cli::read_camera(cam, radius);
+  Scene scene = make_scene(pv, tf, set);
+  Camera camera = camera_for(set.camera, radius);
   Frame frame;
   Renderer renderer(opts.threads);
   RenderStats st = renderer.render(scene, camera, opts, frame);

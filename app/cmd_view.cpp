@@ -13,8 +13,7 @@ namespace tauview {
 int cmd_view(const std::vector<std::string>& argv) {
   cli::Parser p("tauview", "[view] [VOLUME] [options]   (default VOLUME: builtin:" + std::string(kDefaultBuiltin) + ")");
   ui::ViewerConfig cfg;
-  cli::SceneOptions so;
-  cli::CameraOptions cam;
+  Settings& set = cfg.settings;
   bool frames_given = false;
   p.option("--window", "WxH", "window size in screen units (default: last size, else 1280x800)",
            [&](const std::string& v) { cfg.window_size = cli::to_size(v, "window"); });
@@ -33,40 +32,19 @@ int cmd_view(const std::vector<std::string>& argv) {
   p.flag("--no-ini", "neither read nor write a layout file", [&] { cfg.no_ini = true; });
   p.option("--frame-log", "FILE", "write one CSV row per displayed frame to FILE (docs/viewer.md)",
            [&](const std::string& v) { cfg.frame_log = v; });
-  cli::add_volume_options(p, cfg.raw);
-  cli::add_scene_options(p, so);
-  cli::add_camera_options(p, cam);
-  cli::add_engine_options(p, cfg.options);
-  cli::add_shading_options(p, cfg.options.shading);
+  cli::add_settings_options(p, set);
   if (!p.parse(argv)) return 0;
-  // Without --layout the viewer picks the layout by memory (ui/render_settings.h).
-  for (const std::string& a : argv)
-    if (a == "--layout" || a.rfind("--layout=", 0) == 0) cfg.layout_given = true;
   if (p.positional.empty() && p.session) p.positional.push_back(p.session->volume);
   if (p.positional.size() > 1) throw Error("the viewer takes at most one VOLUME (a file or builtin:NAME)");
-  if (!p.positional.empty()) cfg.volume = p.positional[0];
+  set.volume = p.positional.empty() ? std::string() : p.positional[0];
   // The TF file is read now, so a bad one is an error on the command line, not in a window.
-  // Our JSON or a ParaView preset (by content); else the --session TF, if any.
-  // It is read again with the volume, so ParaView presets over [0, 1] stretch to its range.
-  if (so.tf_path) cfg.tf = load_any_tf(*so.tf_path), cfg.tf_path = so.tf_path;
-  else if (so.tf) cfg.tf = so.tf;
-  cfg.scene.method = so.method;
-  cfg.scene.step = so.step;
-  cfg.scene.threshold = so.threshold;
-  cfg.scene.window = so.range;
-  cfg.scene.table_size = so.table_size;
-  cfg.scene.shade = cfg.options.shading.on;
+  // Our JSON or a ParaView preset (by content). The viewer reads it again with the volume, so
+  // ParaView presets over [0, 1] stretch to its range.
+  if (set.tf_path) load_any_tf(*set.tf_path);
   // As `render` would say; in the window the same scene would only show an error.
-  if (so.method == Method::preint_full && so.table_size > 1024)
-    throw Error("preint-full needs a table size of 256 or 1024 (--table-size " + std::to_string(so.table_size) + ")");
-  cfg.options.ert = so.ert;
-  cfg.options.ess = so.ess;
-  cfg.orbit = cam.orbit;
-  // A session's camera orientation, unless the command line gives angles (as read_camera does).
-  if (cam.view && !cam.angles_given) {
-    cfg.orientation = cam.view->orientation;
-    cfg.orbit.pan_x = cam.view->pan_x, cfg.orbit.pan_y = cam.view->pan_y;
-  }
+  if (set.scene.method == Method::preint_full && set.scene.table_size > 1024)
+    throw Error("preint-full needs a table size of 256 or 1024 (--table-size " + std::to_string(set.scene.table_size) +
+                ")");
   if (cfg.render_screenshot && !cfg.screenshot) throw Error("--save-render needs --screenshot");
   if (frames_given && !cfg.screenshot) throw Error("--frames needs --screenshot");
   return ui::run_viewer(cfg);

@@ -45,6 +45,7 @@ struct OrbitParams {
   double azimuth_deg = 0, elevation_deg = 0, zoom = 1, fov_deg = 30;
   bool ortho = false;
   double pan_x = 0, pan_y = 0;
+  bool operator==(const OrbitParams&) const = default;
 };
 
 Camera orbit_camera(const OrbitParams& p, double radius);

@@ -43,6 +43,7 @@ struct Shading {
   // regions transparent; a segment takes the mean of its two ends' f (standard: its sample's).
   bool gradient_opacity = false;
   double gradient_lo = 0, gradient_hi = 1;
+  bool operator==(const Shading&) const = default;
 };
 
 // "head" or "fixed:AZ,EL"; throws Error otherwise.

@@ -35,6 +35,7 @@ inline constexpr Method kAllMethods[] = {Method::standard,     Method::preint,
 
 struct DataWindow {
   double lo = 0, hi = 255;
+  bool operator==(const DataWindow&) const = default;
 };
 // Default window: [0, 255] for 8-bit storage of uint8 data, else the value range.
 DataWindow default_window(const Volume& v);

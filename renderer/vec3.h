@@ -11,6 +11,7 @@ struct Vec3 {
   constexpr Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
   double& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
   double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
+  bool operator==(const Vec3&) const = default;
 };
 
 constexpr Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }

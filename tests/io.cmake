@@ -25,3 +25,6 @@ target_compile_definitions(io_fuzz_regress_test PRIVATE TAUVIEW_FUZZ_CORPUS="${C
 
 # ITK reads never touch the process's stderr (another thread's output during a read arrives).
 tauview_test(io_stderr_test SOURCES io_stderr_test.cpp LABELS unit threads LIBS ZLIB::ZLIB)
+
+# The one settings model: JSON and command-line round trips of every field (app/settings).
+tauview_test(settings_test SOURCES settings_test.cpp LABELS unit LIBS tauview_cli)

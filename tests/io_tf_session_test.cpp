@@ -203,21 +203,24 @@ TEST(SessionCamera, QuaternionAgreesWithOrbitCamera) {
         OrbitParams p;
         p.azimuth_deg = az, p.elevation_deg = el, p.zoom = 1.7, p.fov_deg = 40, p.ortho = ortho, p.pan_x = 0.1,
         p.pan_y = -0.2;
-        ViewState v = view_from_orbit(p);
+        CameraSettings c;
+        c.orbit = p;
+        c.orientation = orientation_of_orbit(az, el);
         double n = 0;
-        for (double q : v.orientation) n += q * q;
+        for (double q : *c.orientation) n += q * q;
         EXPECT_NEAR(n, 1, 1e-12);
-        expect_same_camera(camera_from_view(v, 37.5), orbit_camera(p, 37.5));
+        expect_same_camera(camera_for(c, 37.5), orbit_camera(p, 37.5));
       }
-  ViewState id;
-  expect_same_camera(camera_from_view(id, 2), orbit_camera(OrbitParams{}, 2));
+  CameraSettings id;
+  id.orientation = std::array<double, 4>{1, 0, 0, 0};
+  expect_same_camera(camera_for(id, 2), orbit_camera(OrbitParams{}, 2));
 }
 
 // [SECTION] Sessions: JSON and files
 
 TEST(SessionFile, SaveLoadRoundTripWithRelativeVolume) {
   TempDir d;
-  Session s;
+  Settings s;
   s.volume = d.name("data/ct.nrrd");
   s.raw.dims = std::array<int64_t, 3>{64, 32, 16};
   s.raw.type = SampleType::i16;
@@ -228,34 +231,35 @@ TEST(SessionFile, SaveLoadRoundTripWithRelativeVolume) {
   s.tf->color = {{-1000, 0, 0, 0}, {400, 1, 0.9, 0.8}};
   OrbitParams o;
   o.azimuth_deg = 40, o.elevation_deg = -10, o.zoom = 2;
-  s.view = view_from_orbit(o);
-  s.method = Method::preint_exact;
-  s.step = 0.25;
-  s.threshold = 12.5;
-  s.ert = 0.01f;
-  s.ess = false;
-  s.window = DataWindow{-200, 1200};
-  s.table_size = 4096;
+  s.camera.orbit = o;
+  s.camera.orientation = orientation_of_orbit(40, -10);
+  s.scene.method = Method::preint_exact;
+  s.scene.step = 0.25;
+  s.scene.threshold = 12.5;
+  s.engine.ert = 0.01f;
+  s.engine.ess = false;
+  s.scene.window = DataWindow{-200, 1200};
+  s.scene.table_size = 4096;
   std::string p = d.name("view.json");
   save_session(s, p);
   Json j = Json::parse(read_text_file(p), p);
   EXPECT_EQ(j.find("volume")->as_string(), "data/ct.nrrd");  // stored relative to the session
-  Session b = load_session(p);
+  Settings b = load_session(p);
   EXPECT_EQ(fs::path(b.volume).lexically_normal(), fs::path(s.volume).lexically_normal());
   EXPECT_EQ(b.raw.dims, s.raw.dims);
   EXPECT_EQ(b.raw.type, s.raw.type);
   EXPECT_TRUE(b.raw.big_endian);
   EXPECT_EQ(b.raw.spacing->z, 2);
   EXPECT_EQ(*b.tf, *s.tf);
-  for (int k = 0; k < 4; ++k) EXPECT_NEAR(b.view.orientation[size_t(k)], s.view.orientation[size_t(k)], 1e-15);
-  EXPECT_EQ(b.view.zoom, 2);
-  EXPECT_EQ(b.method, Method::preint_exact);
-  EXPECT_EQ(b.step, 0.25);
-  EXPECT_EQ(*b.threshold, 12.5);
-  EXPECT_FLOAT_EQ(b.ert, 0.01f);
-  EXPECT_FALSE(b.ess);
-  EXPECT_EQ(b.window->lo, -200);
-  EXPECT_EQ(b.table_size, 4096);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR((*b.camera.orientation)[size_t(k)], (*s.camera.orientation)[size_t(k)], 1e-15);
+  EXPECT_EQ(b.camera.orbit.zoom, 2);
+  EXPECT_EQ(b.scene.method, Method::preint_exact);
+  EXPECT_EQ(b.scene.step, 0.25);
+  EXPECT_EQ(*b.scene.threshold, 12.5);
+  EXPECT_FLOAT_EQ(b.engine.ert, 0.01f);
+  EXPECT_FALSE(b.engine.ess);
+  EXPECT_EQ(b.scene.window->lo, -200);
+  EXPECT_EQ(b.scene.table_size, 4096);
   // Outside the session's folder the path stays absolute; built-ins stay as they are.
   s.volume = "builtin:ramp";
   save_session(s, p);
@@ -266,18 +270,21 @@ TEST(SessionFile, DefaultsAndTfByPath) {
   TempDir d;
   d.file("tf.json", R"({"opacity": [[0, 0], [1, 0.5]], "color": [[0, 1, 1, 1]]})");
   std::string p = d.file("s.json", R"({"volume": "v.raw", "tf": "tf.json"})");
-  Session s = load_session(p);
+  Settings s = load_session(p);
   EXPECT_EQ(fs::path(s.volume), (d.path / "v.raw").lexically_normal());
-  ASSERT_TRUE(s.tf.has_value());
-  EXPECT_EQ(s.tf->opacity.size(), 2u);
-  EXPECT_EQ(s.method, Method::preint);
-  EXPECT_EQ(s.table_size, 256);
-  EXPECT_FALSE(s.window.has_value());
+  // A TF named by path is read with the volume (settings.h), resolved against the session.
+  ASSERT_TRUE(s.tf_path.has_value());
+  EXPECT_FALSE(s.tf.has_value());
+  EXPECT_EQ(fs::path(*s.tf_path), (d.path / "tf.json").lexically_normal());
+  EXPECT_EQ(load_any_tf(*s.tf_path).opacity.size(), 2u);
+  EXPECT_EQ(s.scene.method, Method::preint);
+  EXPECT_EQ(s.scene.table_size, 256);
+  EXPECT_FALSE(s.scene.window.has_value());
 }
 
 TEST(SessionFile, MalformedAndOutOfRangeValuesNameTheKey) {
   auto m = [](const std::string& body) {
-    return message([&] { session_from_json(Json::parse(body, "s.json"), "s.json", "/tmp"); });
+    return message([&] { settings_from_json(Json::parse(body, "s.json"), "s.json", "/tmp"); });
   };
   const std::string v = R"("volume": "builtin:ramp")";
   EXPECT_EQ(m("[]"), "s.json: a session must be a JSON object");

@@ -21,9 +21,9 @@ namespace {
 
 ViewerConfig small_config(const std::string& volume = "builtin:ramp") {
   ViewerConfig cfg;
-  cfg.volume = volume;
-  cfg.options.threads = 2;
-  cfg.scene.step = 1;
+  cfg.settings.volume = volume;
+  cfg.settings.engine.threads = 2;
+  cfg.settings.scene.step = 1;
   return cfg;
 }
 
@@ -271,7 +271,7 @@ TEST(ViewerController, ScriptedScreenshotWaitsForFramesOfTheCompleteImage) {
 TEST(ViewerController, ScriptedScreenshotFailsOnABadScene) {
   ViewerConfig cfg = small_config();
   cfg.screenshot = temp_path("unused.png");
-  cfg.scene.table_size = 100;  // not a size the tables come in
+  cfg.settings.scene.table_size = 100;  // not a size the tables come in
   ViewerController c(cfg);
   c.set_view_size(48, 40);
   c.start();
@@ -371,8 +371,7 @@ TEST(ViewerController, ChoosesTheVoxelLayoutByMemoryUnlessTold) {
   }
   {
     ViewerConfig cfg = small_config();
-    cfg.layout_given = true;  // --layout plain
-    cfg.options.layout = Layout::plain;
+    cfg.settings.engine.layout = Layout::plain;  // --layout plain
     ViewerController c(cfg);
     c.set_ram_bytes(uint64_t(1) << 34);
     open(c);

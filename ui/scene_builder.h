@@ -7,17 +7,15 @@
 #include <optional>
 
 #include "render.h"
+#include "settings.h"
 
 namespace tauview::ui {
 
-struct SceneParams {
-  Method method = Method::preint_full;  // as `render` (app/cli.h)
-  double step = 0.5;
-  std::optional<double> threshold;
-  std::optional<DataWindow> window;
-  int table_size = 256;
-  // Gradient lighting (RenderOptions::shading.on): the tables then carry the moment table and,
-  // for preint-full, the back-weighted 2D table, which shaded pre-integrated frames need.
+// The scene part of the settings (settings.h: method, d, threshold, window, table size) as the
+// Rendering panel edits it, and whether the tables carry lighting: Settings::shading.on, which
+// the Shade checkbox sets together with RenderOptions::shading.on (set_shading_enabled). Shaded
+// tables add the moment table and, for preint-full, the back-weighted 2D table.
+struct SceneParams : SceneSettings {
   bool shade = false;
 };
 

@@ -25,25 +25,39 @@ double seconds_since(ViewerController::Clock::time_point t) {
 
 }  // namespace
 
+namespace {
+
+SceneParams scene_params_of(const Settings& s) {
+  SceneParams p;
+  static_cast<SceneSettings&>(p) = s.scene;
+  p.shade = s.shading.on;
+  return p;
+}
+
+}  // namespace
+
 ViewerController::ViewerController(const ViewerConfig& cfg, std::function<void()> wake)
     : cfg_(cfg),
-      scene_params_(cfg.scene),
-      options_(cfg.options),
+      scene_params_(scene_params_of(cfg.settings)),
+      options_(render_options_for(cfg.settings)),
       background_(cfg.background),
       loop_(std::make_unique<RenderLoop>(std::move(wake))) {
-  if (cfg_.orientation) {
-    const auto& q = *cfg_.orientation;
-    arcball_.set_home(Quat{q[0], q[1], q[2], q[3]}, cfg_.orbit);
+  const Settings& s = cfg_.settings;
+  if (s.camera.orientation) {
+    const auto& q = *s.camera.orientation;
+    arcball_.set_home(Quat{q[0], q[1], q[2], q[3]}, s.camera.orbit);
   } else {
-    arcball_.set_orbit(cfg_.orbit);
+    arcball_.set_orbit(s.camera.orbit);
   }
-  dialogs_.volume_path.set(cfg_.volume);
+  governor_.target_fps = s.target_fps;
+  loop_->set_governor(governor_);
+  dialogs_.volume_path.set(s.volume);
   dialogs_.tf_path.set("transfer_function.json");
   dialogs_.session_path.set("session.json");
   dialogs_.render_path.set("render.png");
   dialogs_.window_path.set("window.png");
   if (cfg_.frame_log) frame_log_.open(*cfg_.frame_log);
-  if (cfg_.layout_given) layout_mode_ = cfg_.options.layout == Layout::redundant ? LayoutMode::redundant : LayoutMode::plain;
+  if (s.engine.layout) layout_mode_ = *s.engine.layout == Layout::redundant ? LayoutMode::redundant : LayoutMode::plain;
 }
 
 // The render loop reads only its views' snapshots, but it calls `wake`, which may reach
@@ -53,7 +67,8 @@ ViewerController::~ViewerController() { loop_.reset(); }
 // [SECTION] Volume and load state
 
 void ViewerController::start() {
-  start_load(cfg_.volume.empty() ? std::string("builtin:") + kDefaultBuiltin : cfg_.volume, cfg_.raw);
+  const Settings& s = cfg_.settings;
+  start_load(s.volume.empty() ? std::string("builtin:") + kDefaultBuiltin : s.volume, s.raw);
 }
 
 bool ViewerController::start_load(const std::string& spec, const RawOptions& raw) {
@@ -87,18 +102,19 @@ void ViewerController::poll() {
 
 void ViewerController::install(LoadedVolume v) {
   // --range is for the volume named on the command line; later volumes get their own window.
-  DataWindow w = first_volume_ && cfg_.scene.window ? *cfg_.scene.window : v.window;
+  const Settings& s = cfg_.settings;
+  DataWindow w = first_volume_ && s.scene.window ? *s.scene.window : v.window;
   if (first_volume_) {
-    TransferFunction tf = cfg_.tf ? *cfg_.tf : v.default_tf;
-    if (cfg_.tf_path) {
+    TransferFunction tf = s.tf ? *s.tf : v.default_tf;
+    if (s.tf_path) {
       try {
-        tf = load_any_tf(*cfg_.tf_path, &v.volume->volume());
+        tf = load_any_tf(*s.tf_path, &v.volume->volume());
       } catch (const std::exception& e) {
         show_error("Could not load the transfer function", e.what());
       }
     }
     tf_.set_tf(tf, w, false);
-    tf_.set_threshold(cfg_.scene.threshold, false);
+    tf_.set_threshold(s.scene.threshold, false);
     first_volume_ = false;
   } else if (pending_session_) {
     // The session's settings arrive with its volume.
@@ -315,27 +331,38 @@ void ViewerController::frame_displayed() {
 
 // [SECTION] Files: sessions, TFs, renders
 
-void ViewerController::apply_session(const Session& s) {
-  DataWindow w = s.window ? *s.window : volume_->window;
-  tf_.set_tf(s.tf ? *s.tf : volume_->default_tf, w);
-  tf_.set_threshold(s.threshold, false);
-  scene_params_.method = s.method;
-  scene_params_.step = s.step;
-  scene_params_.table_size = s.table_size;
-  options_.ert = s.ert;
-  options_.ess = s.ess;
+void ViewerController::apply_session(const Settings& s) {
+  const SceneSettings& sc = s.scene;
+  DataWindow w = sc.window ? *sc.window : volume_->window;
+  TransferFunction tf = s.tf ? *s.tf : volume_->default_tf;
+  if (s.tf_path) {
+    try {
+      tf = load_any_tf(*s.tf_path, &volume_->volume->volume());
+    } catch (const std::exception& e) {
+      show_error("Could not load the session's transfer function", e.what());
+    }
+  }
+  tf_.set_tf(tf, w);
+  tf_.set_threshold(sc.threshold, false);
+  scene_params_.method = sc.method;
+  scene_params_.step = sc.step;
+  scene_params_.table_size = sc.table_size;
+  options_.ert = s.engine.ert;
+  options_.ess = s.engine.ess;
   options_.shading = s.shading;
-  OrbitParams framing;
-  framing.zoom = s.view.zoom, framing.fov_deg = s.view.fov_deg, framing.ortho = s.view.ortho;
-  framing.pan_x = s.view.pan_x, framing.pan_y = s.view.pan_y;
-  const auto& q = s.view.orientation;
-  arcball_.set_home(Quat{q[0], q[1], q[2], q[3]}, framing);
+  const OrbitParams& framing = s.camera.orbit;
+  if (s.camera.orientation) {
+    const auto& q = *s.camera.orientation;
+    arcball_.set_home(Quat{q[0], q[1], q[2], q[3]}, framing);
+  } else {
+    arcball_.set_orbit(framing);
+  }
   request_dirty_ = true;
 }
 
 void ViewerController::load_session_file(const std::string& path) {
   try {
-    Session s = load_session(path);
+    Settings s = load_session(path);
     if (!start_load(s.volume, s.raw)) return;
     pending_session_ = s;
     set_status("Loading session " + path);
@@ -344,8 +371,8 @@ void ViewerController::load_session_file(const std::string& path) {
   }
 }
 
-Session ViewerController::current_session() const {
-  Session s;
+Settings ViewerController::current_session() const {
+  Settings s;
   if (!volume_) return s;
   s.volume = volume_->spec;
   // Sessions resolve relative paths against their own folder: store the volume's absolute path.
@@ -353,18 +380,23 @@ Session ViewerController::current_session() const {
   s.raw = volume_->raw;
   s.tf = tf_.to_tf();
   const Arcball& a = arcball_;
-  s.view.orientation = {a.orientation.w, a.orientation.x, a.orientation.y, a.orientation.z};
-  s.view.zoom = a.zoom, s.view.fov_deg = a.fov_deg, s.view.ortho = a.ortho;
-  s.view.pan_x = a.pan_x, s.view.pan_y = a.pan_y;
-  s.method = scene_params_.method;
-  s.step = scene_params_.step;
-  s.threshold = tf_.threshold();
-  s.ert = options_.ert;
-  s.ess = options_.ess;
-  s.shading = options_.shading;
+  s.camera.orientation = std::array<double, 4>{a.orientation.w, a.orientation.x, a.orientation.y, a.orientation.z};
+  OrbitParams& o = s.camera.orbit;
+  o.zoom = a.zoom, o.fov_deg = a.fov_deg, o.ortho = a.ortho, o.pan_x = a.pan_x, o.pan_y = a.pan_y;
+  SceneSettings& sc = s.scene;
+  sc.method = scene_params_.method;
+  sc.step = scene_params_.step;
+  sc.threshold = tf_.threshold();
   DataWindow dw = tf_.window();
-  if (dw.lo != volume_->window.lo || dw.hi != volume_->window.hi) s.window = dw;
-  s.table_size = scene_params_.table_size;
+  if (dw.lo != volume_->window.lo || dw.hi != volume_->window.hi) sc.window = dw;
+  sc.table_size = scene_params_.table_size;
+  s.engine.ert = options_.ert;
+  s.engine.ess = options_.ess;
+  s.engine.threads = options_.threads;
+  s.engine.isa = options_.isa;
+  if (layout_mode_ != LayoutMode::automatic) s.engine.layout = options_.layout;
+  s.shading = options_.shading;
+  s.target_fps = governor_.target_fps;
   return s;
 }
 

@@ -25,6 +25,7 @@
 #include "camera.h"
 #include "frame_log.h"
 #include "session.h"
+#include "settings.h"
 #include "io/volume_io.h"
 #include "render.h"
 #include "render_settings.h"
@@ -37,16 +38,10 @@
 namespace tauview::ui {
 
 struct ViewerConfig {
-  std::string volume;  // path or builtin:NAME (default: the built-in nested spheres)
-  RawOptions raw;
-  std::optional<TransferFunction> tf;  // absent: the volume's default TF
-  // A TF file (ours or a ParaView preset) read when the volume is loaded; wins over `tf`.
-  std::optional<std::string> tf_path;
-  // A session's camera orientation (camera to world, w x y z); absent: from `orbit`.
-  std::optional<std::array<double, 4>> orientation;
-  SceneParams scene;
-  RenderOptions options;
-  OrbitParams orbit;
+  // What to show and how (settings.h): the volume (empty: the built-in nested spheres), its TF
+  // (a tf_path is read when the volume is loaded), camera, scene, engine (no layout: the viewer
+  // chooses by memory), lighting and the governor's target.
+  Settings settings;
   std::array<float, 3> background{0.08f, 0.085f, 0.1f};
   std::optional<std::array<int, 2>> window_size;  // default: saved size, else 1280x800
   // Scripted use: render `frames` display frames after the image is complete, save the window
@@ -59,8 +54,6 @@ struct ViewerConfig {
   bool no_ini = false;
   // One CSV row per displayed frame (frame_log.h).
   std::optional<std::string> frame_log;
-  // --layout given: options.layout is the user's choice; otherwise the viewer chooses by memory.
-  bool layout_given = false;
 };
 
 // A text field backed by a fixed buffer (ImGui 1.86 has no std::string InputText).
@@ -194,8 +187,8 @@ class ViewerController {
   void load_tf_file(const std::string& path);
   void save_tf_file(const std::string& path);
   void save_render_png(const std::string& path);
-  // The session the current state would save (volume path absolute).
-  Session current_session() const;
+  // The settings the current state would save as a session (volume path absolute).
+  Settings current_session() const;
 
   // [SECTION] Dialogs and messages
   DialogState& dialogs() { return dialogs_; }
@@ -221,7 +214,7 @@ class ViewerController {
 
  private:
   void install(LoadedVolume v);
-  void apply_session(const Session& s);
+  void apply_session(const Settings& s);
   void rebuild_scene();
   void send_view();
   ViewState make_view();
@@ -231,7 +224,7 @@ class ViewerController {
   ViewerConfig cfg_;
   VolumeLoader loader_;
   std::optional<LoadedVolume> volume_;
-  std::optional<Session> pending_session_;  // applied when its volume has loaded
+  std::optional<Settings> pending_session_;  // applied when its volume has loaded
   bool first_volume_ = true;
   std::string last_load_error_;
 

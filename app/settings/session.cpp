@@ -1,4 +1,3 @@
-// [SECTION] Camera as a quaternion
 // [SECTION] JSON
 // [SECTION] Files
 #include "session.h"
@@ -15,60 +14,6 @@
 namespace tauview {
 
 namespace fs = std::filesystem;
-
-// [SECTION] Camera as a quaternion
-
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-// Rotation matrix with columns c0, c1, c2 to a unit quaternion (w, x, y, z); Shepperd's method
-// picks the largest of the four squared components for stability.
-std::array<double, 4> quat_from_columns(Vec3 c0, Vec3 c1, Vec3 c2) {
-  double m00 = c0.x, m10 = c0.y, m20 = c0.z, m01 = c1.x, m11 = c1.y, m21 = c1.z, m02 = c2.x, m12 = c2.y, m22 = c2.z;
-  double tr = m00 + m11 + m22;
-  std::array<double, 4> q{};
-  if (tr > 0) {
-    double s = 2 * std::sqrt(tr + 1);
-    q = {0.25 * s, (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s};
-  } else if (m00 > m11 && m00 > m22) {
-    double s = 2 * std::sqrt(1 + m00 - m11 - m22);
-    q = {(m21 - m12) / s, 0.25 * s, (m01 + m10) / s, (m02 + m20) / s};
-  } else if (m11 > m22) {
-    double s = 2 * std::sqrt(1 + m11 - m00 - m22);
-    q = {(m02 - m20) / s, (m01 + m10) / s, 0.25 * s, (m12 + m21) / s};
-  } else {
-    double s = 2 * std::sqrt(1 + m22 - m00 - m11);
-    q = {(m10 - m01) / s, (m02 + m20) / s, (m12 + m21) / s, 0.25 * s};
-  }
-  if (q[0] < 0) q = {-q[0], -q[1], -q[2], -q[3]};  // one canonical sign
-  return q;
-}
-
-}  // namespace
-
-ViewState view_from_orbit(const OrbitParams& p) {
-  double az = p.azimuth_deg * kPi / 180.0, el = p.elevation_deg * kPi / 180.0;
-  // The same frame orbit_camera builds.
-  Vec3 back{std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
-  Vec3 right{std::cos(az), 0, -std::sin(az)};
-  Vec3 up = cross(back, right);
-  ViewState v;
-  v.orientation = quat_from_columns(right, up, back);
-  v.zoom = p.zoom, v.fov_deg = p.fov_deg, v.ortho = p.ortho, v.pan_x = p.pan_x, v.pan_y = p.pan_y;
-  return v;
-}
-
-Camera camera_from_view(const ViewState& v, double radius) {
-  auto q = v.orientation;
-  double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (!(n > 0) || !std::isfinite(n)) q = {1, 0, 0, 0}, n = 1;
-  double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
-  Vec3 right{1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)};
-  Vec3 up{2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)};
-  Vec3 back{2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)};
-  return framed_camera(right, up, back, v.zoom, v.fov_deg, v.ortho, v.pan_x, v.pan_y, radius);
-}
 
 // [SECTION] JSON
 
@@ -108,55 +53,124 @@ std::string resolve(const std::string& p, const std::string& base_dir) {
 
 }  // namespace
 
-Session session_from_json(const Json& j, const std::string& what, const std::string& base_dir) {
+namespace {
+
+// Exact decimal forms (%.17g) so that a written file reads back to the same settings.
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+void read_raw(const Reader& r, const Json& raw, RawOptions& out) {
+  const std::string& what = r.what;
+  if (!raw.is_object()) r.fail("raw", "must be an object");
+  if (const Json* d = raw.find("dims")) {
+    auto v = r.numbers(*d, "raw.dims", 3);
+    std::array<int64_t, 3> dims{};
+    for (size_t i = 0; i < 3; ++i) {
+      if (v[i] != std::floor(v[i]) || v[i] < 1 || v[i] > double(1 << 20)) r.fail("raw.dims", "must be positive whole numbers");
+      dims[i] = int64_t(v[i]);
+    }
+    out.dims = dims;
+  }
+  if (const Json* t = raw.find("type")) {
+    try {
+      out.type = parse_sample_type(r.string(*t, "raw.type"));
+    } catch (const Error& e) {
+      throw Error(what + ": \"raw.type\": " + e.what());
+    }
+  }
+  if (const Json* e = raw.find("endian")) {
+    std::string v = r.string(*e, "raw.endian");
+    if (v != "little" && v != "big") r.fail("raw.endian", "must be \"little\" or \"big\"");
+    out.big_endian = v == "big";
+  }
+  if (const Json* sp = raw.find("spacing"); sp && !sp->is_null()) {
+    auto v = r.numbers(*sp, "raw.spacing", 3);
+    for (double x : v)
+      if (!(x > 0)) r.fail("raw.spacing", "must be positive");
+    out.spacing = Vec3{v[0], v[1], v[2]};
+  }
+}
+
+void read_camera(const Reader& r, const Json& cam, CameraSettings& c) {
+  if (!cam.is_object()) r.fail("camera", "must be an object");
+  OrbitParams& o = c.orbit;
+  if (const Json* q = cam.find("orientation"); q && !q->is_null()) {
+    auto v = r.numbers(*q, "camera.orientation", 4);
+    double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+    if (!(n > 1e-6)) r.fail("camera.orientation", "must be a non-zero quaternion [w, x, y, z]");
+    // A written unit quaternion reads back unchanged (camera_for normalises it again anyway).
+    c.orientation = std::abs(n - 1) < 1e-9 ? std::array<double, 4>{v[0], v[1], v[2], v[3]}
+                           : std::array<double, 4>{v[0] / n, v[1] / n, v[2] / n, v[3] / n};
+  }
+  if (const Json* v = cam.find("azimuth")) o.azimuth_deg = r.number(*v, "camera.azimuth");
+  if (const Json* v = cam.find("elevation")) o.elevation_deg = r.number(*v, "camera.elevation");
+  if (const Json* z = cam.find("zoom")) {
+    o.zoom = r.number(*z, "camera.zoom");
+    if (!(o.zoom > 0) || o.zoom > 1e6) r.fail("camera.zoom", "must be positive");
+  }
+  if (const Json* f = cam.find("fov")) {
+    o.fov_deg = r.number(*f, "camera.fov");
+    if (!(o.fov_deg > 0 && o.fov_deg < 180)) r.fail("camera.fov", "must be between 0 and 180 degrees");
+  }
+  if (const Json* v = cam.find("ortho")) o.ortho = r.boolean(*v, "camera.ortho");
+  if (const Json* p = cam.find("pan")) {
+    auto v = r.numbers(*p, "camera.pan", 2);
+    o.pan_x = v[0], o.pan_y = v[1];
+  }
+}
+
+void read_shading(const Reader& r, const Json& sh, Shading& l) {
+  if (!sh.is_object()) r.fail("shading", "must be an object");
+  if (const Json* o = sh.find("on")) l.on = r.boolean(*o, "shading.on");
+  if (const Json* v = sh.find("ambient")) l.ambient = r.number(*v, "shading.ambient");
+  if (const Json* v = sh.find("diffuse")) l.diffuse = r.number(*v, "shading.diffuse");
+  if (const Json* v = sh.find("specular")) l.specular = r.number(*v, "shading.specular");
+  if (const Json* v = sh.find("specular_power")) l.specular_power = r.number(*v, "shading.specular_power");
+  try {
+    if (const Json* v = sh.find("light")) parse_light(r.string(*v, "shading.light"), l);
+    if (const Json* v = sh.find("segments")) l.segments = parse_segment_lighting(r.string(*v, "shading.segments"));
+    if (const Json* v = sh.find("gradient_opacity")) parse_gradient_opacity(r.string(*v, "shading.gradient_opacity"), l);
+    validate(l);
+  } catch (const Error& e) {
+    throw Error(r.what + ": \"shading\": " + e.what());
+  }
+}
+
+template <class Parse>
+auto named(const Reader& r, const Json& v, const std::string& key, Parse parse) {
+  try {
+    return parse(r.string(v, key));
+  } catch (const Error& e) {
+    throw Error(r.what + ": \"" + key + "\": " + e.what());
+  }
+}
+
+}  // namespace
+
+Settings settings_from_json(const Json& j, const std::string& what, const std::string& base_dir) {
   if (!j.is_object()) throw Error(what + ": a session must be a JSON object");
   Reader r{j, what};
-  Session s;
+  Settings s;
   const Json* vol = j.find("volume");
   if (!vol) throw Error(what + ": missing \"volume\"");
   s.volume = r.string(*vol, "volume");
   if (s.volume.empty()) r.fail("volume", "is empty");
   s.volume = resolve(s.volume, base_dir);
 
-  if (const Json* raw = j.find("raw"); raw && !raw->is_null()) {
-    if (!raw->is_object()) r.fail("raw", "must be an object");
-    if (const Json* d = raw->find("dims")) {
-      auto v = r.numbers(*d, "raw.dims", 3);
-      std::array<int64_t, 3> dims{};
-      for (size_t i = 0; i < 3; ++i) {
-        if (v[i] != std::floor(v[i]) || v[i] < 1 || v[i] > double(1 << 20)) r.fail("raw.dims", "must be positive whole numbers");
-        dims[i] = int64_t(v[i]);
-      }
-      s.raw.dims = dims;
-    }
-    if (const Json* t = raw->find("type")) {
-      try {
-        s.raw.type = parse_sample_type(r.string(*t, "raw.type"));
-      } catch (const Error& e) {
-        throw Error(what + ": \"raw.type\": " + e.what());
-      }
-    }
-    if (const Json* e = raw->find("endian")) {
-      std::string v = r.string(*e, "raw.endian");
-      if (v != "little" && v != "big") r.fail("raw.endian", "must be \"little\" or \"big\"");
-      s.raw.big_endian = v == "big";
-    }
-    if (const Json* sp = raw->find("spacing"); sp && !sp->is_null()) {
-      auto v = r.numbers(*sp, "raw.spacing", 3);
-      for (double x : v)
-        if (!(x > 0)) r.fail("raw.spacing", "must be positive");
-      s.raw.spacing = Vec3{v[0], v[1], v[2]};
-    }
-  }
+  if (const Json* raw = j.find("raw"); raw && !raw->is_null()) read_raw(r, *raw, s.raw);
 
   if (const Json* tf = j.find("tf"); tf && !tf->is_null()) {
     if (tf->is_string()) {
       std::string p = resolve(tf->as_string(), base_dir);
-      // A device or a huge file named here would make the read hang or exhaust memory.
+      // A device or a huge file named here would make the read hang or exhaust memory: refused
+      // now, though the file is read with the volume (settings.h).
       std::error_code ec;
       if (!fs::is_regular_file(p, ec)) throw Error(what + ": \"tf\": " + p + ": cannot open (not a regular file)");
       if (fs::file_size(p, ec) > (64u << 20)) throw Error(what + ": \"tf\": " + p + " is too large for a TF file");
-      s.tf = load_any_tf(p);
+      s.tf_path = p;
     } else if (is_paraview_preset(*tf)) {
       s.tf = tf_from_paraview(paraview_presets_from_json(*tf, what + ": \"tf\"").front(), what + ": \"tf\"");
     } else {
@@ -164,164 +178,149 @@ Session session_from_json(const Json& j, const std::string& what, const std::str
     }
   }
 
-  if (const Json* cam = j.find("camera"); cam && !cam->is_null()) {
-    if (!cam->is_object()) r.fail("camera", "must be an object");
-    if (const Json* o = cam->find("orientation")) {
-      auto q = r.numbers(*o, "camera.orientation", 4);
-      double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-      if (!(n > 1e-6)) r.fail("camera.orientation", "must be a non-zero quaternion [w, x, y, z]");
-      s.view.orientation = {q[0] / n, q[1] / n, q[2] / n, q[3] / n};
-    }
-    if (const Json* z = cam->find("zoom")) {
-      s.view.zoom = r.number(*z, "camera.zoom");
-      if (!(s.view.zoom > 0) || s.view.zoom > 1e6) r.fail("camera.zoom", "must be positive");
-    }
-    if (const Json* f = cam->find("fov")) {
-      s.view.fov_deg = r.number(*f, "camera.fov");
-      if (!(s.view.fov_deg > 0 && s.view.fov_deg < 180)) r.fail("camera.fov", "must be between 0 and 180 degrees");
-    }
-    if (const Json* o = cam->find("ortho")) s.view.ortho = r.boolean(*o, "camera.ortho");
-    if (const Json* p = cam->find("pan")) {
-      auto v = r.numbers(*p, "camera.pan", 2);
-      s.view.pan_x = v[0], s.view.pan_y = v[1];
-    }
-  }
+  if (const Json* cam = j.find("camera"); cam && !cam->is_null()) read_camera(r, *cam, s.camera);
 
-  if (const Json* m = j.find("method")) {
-    try {
-      s.method = parse_method(r.string(*m, "method"));
-    } catch (const Error& e) {
-      throw Error(what + ": \"method\": " + e.what());
-    }
-  }
+  SceneSettings& sc = s.scene;
+  // Files without a "method" were written for preint, the default before preint-full.
+  sc.method = Method::preint;
+  if (const Json* m = j.find("method")) sc.method = named(r, *m, "method", parse_method);
   if (const Json* st = j.find("step")) {
-    s.step = r.number(*st, "step");
-    if (!(s.step >= 1e-3 && s.step <= 1e3)) r.fail("step", "must be between 0.001 and 1000");
+    sc.step = r.number(*st, "step");
+    if (!(sc.step >= 1e-3 && sc.step <= 1e3)) r.fail("step", "must be between 0.001 and 1000");
   }
-  if (const Json* t = j.find("threshold"); t && !t->is_null()) s.threshold = r.number(*t, "threshold");
-  if (const Json* e = j.find("ert")) {
-    double v = r.number(*e, "ert");
-    if (!(v >= 0 && v < 1)) r.fail("ert", "must be in [0, 1)");
-    s.ert = float(v);
-  }
-  if (const Json* e = j.find("ess")) s.ess = r.boolean(*e, "ess");
+  if (const Json* t = j.find("threshold"); t && !t->is_null()) sc.threshold = r.number(*t, "threshold");
   if (const Json* w = j.find("window"); w && !w->is_null()) {
     auto v = r.numbers(*w, "window", 2);
     if (!(v[1] > v[0])) r.fail("window", "must be [lo, hi] with lo below hi");
-    s.window = DataWindow{v[0], v[1]};
+    sc.window = DataWindow{v[0], v[1]};
   }
   if (const Json* t = j.find("table_size")) {
     double v = r.number(*t, "table_size");
     if (v != 256 && v != 1024 && v != 4096) r.fail("table_size", "must be 256, 1024 or 4096");
-    s.table_size = int(v);
+    sc.table_size = int(v);
   }
-  if (const Json* sh = j.find("shading"); sh && !sh->is_null()) {
-    if (!sh->is_object()) r.fail("shading", "must be an object");
-    Shading& l = s.shading;
-    if (const Json* o = sh->find("on")) l.on = r.boolean(*o, "shading.on");
-    if (const Json* v = sh->find("ambient")) l.ambient = r.number(*v, "shading.ambient");
-    if (const Json* v = sh->find("diffuse")) l.diffuse = r.number(*v, "shading.diffuse");
-    if (const Json* v = sh->find("specular")) l.specular = r.number(*v, "shading.specular");
-    if (const Json* v = sh->find("specular_power")) l.specular_power = r.number(*v, "shading.specular_power");
-    try {
-      if (const Json* v = sh->find("light")) parse_light(r.string(*v, "shading.light"), l);
-      if (const Json* v = sh->find("segments")) l.segments = parse_segment_lighting(r.string(*v, "shading.segments"));
-      validate(l);
-    } catch (const Error& e) {
-      throw Error(what + ": \"shading\": " + e.what());
-    }
+
+  EngineSettings& en = s.engine;
+  if (const Json* e = j.find("ert")) {
+    double v = r.number(*e, "ert");
+    if (!(v >= 0 && v < 1)) r.fail("ert", "must be in [0, 1)");
+    en.ert = float(v);
+  }
+  if (const Json* e = j.find("ess")) en.ess = r.boolean(*e, "ess");
+  if (const Json* t = j.find("threads")) {
+    double v = r.number(*t, "threads");
+    if (v != std::floor(v) || v < 0 || v > 1024) r.fail("threads", "must be a whole number from 0 (all cores) to 1024");
+    en.threads = int(v);
+  }
+  if (const Json* i = j.find("isa")) en.isa = named(r, *i, "isa", parse_isa);
+  if (const Json* l = j.find("layout"); l && !l->is_null()) en.layout = named(r, *l, "layout", parse_layout);
+
+  if (const Json* sh = j.find("shading"); sh && !sh->is_null()) read_shading(r, *sh, s.shading);
+  if (const Json* f = j.find("target_fps")) {
+    s.target_fps = r.number(*f, "target_fps");
+    if (s.target_fps != 15 && s.target_fps != 30 && s.target_fps != 60) r.fail("target_fps", "must be 15, 30 or 60");
   }
   return s;
 }
 
-Json session_to_json(const Session& s) {
+Json settings_to_json(const Settings& s) {
+  auto numbers = [](std::initializer_list<double> v) {
+    Json a = Json::array();
+    for (double x : v) a.push(Json::number(x));
+    return a;
+  };
   Json j = Json::object();
   j.set("volume", Json::string(s.volume));
   Json raw = Json::object();
-  if (s.raw.dims) {
-    Json d = Json::array();
-    for (auto x : *s.raw.dims) d.push(Json::number(double(x)));
-    raw.set("dims", std::move(d));
-  }
+  if (s.raw.dims) raw.set("dims", numbers({double((*s.raw.dims)[0]), double((*s.raw.dims)[1]), double((*s.raw.dims)[2])}));
   raw.set("type", Json::string(sample_type_name(s.raw.type)));
   raw.set("endian", Json::string(s.raw.big_endian ? "big" : "little"));
-  if (s.raw.spacing) {
-    Json sp = Json::array();
-    for (int i = 0; i < 3; ++i) sp.push(Json::number((*s.raw.spacing)[i]));
-    raw.set("spacing", std::move(sp));
-  }
+  if (s.raw.spacing) raw.set("spacing", numbers({s.raw.spacing->x, s.raw.spacing->y, s.raw.spacing->z}));
   j.set("raw", std::move(raw));
-  if (s.tf) j.set("tf", tf_to_json(*s.tf));
+  if (s.tf_path) j.set("tf", Json::string(*s.tf_path));
+  else if (s.tf) j.set("tf", tf_to_json(*s.tf));
+
+  const OrbitParams& o = s.camera.orbit;
   Json cam = Json::object();
-  Json q = Json::array();
-  for (double x : s.view.orientation) q.push(Json::number(x));
-  cam.set("orientation", std::move(q));
-  cam.set("zoom", Json::number(s.view.zoom));
-  cam.set("fov", Json::number(s.view.fov_deg));
-  cam.set("ortho", Json::boolean(s.view.ortho));
-  Json pan = Json::array();
-  pan.push(Json::number(s.view.pan_x));
-  pan.push(Json::number(s.view.pan_y));
-  cam.set("pan", std::move(pan));
-  j.set("camera", std::move(cam));
-  j.set("method", Json::string(method_name(s.method)));
-  j.set("step", Json::number(s.step));
-  j.set("threshold", s.threshold ? Json::number(*s.threshold) : Json());
-  j.set("ert", Json::number(double(s.ert)));
-  j.set("ess", Json::boolean(s.ess));
-  if (s.window) {
-    Json w = Json::array();
-    w.push(Json::number(s.window->lo));
-    w.push(Json::number(s.window->hi));
-    j.set("window", std::move(w));
-  } else {
-    j.set("window", Json());
+  if (s.camera.orientation) {
+    const auto& q = *s.camera.orientation;
+    cam.set("orientation", numbers({q[0], q[1], q[2], q[3]}));
   }
-  j.set("table_size", Json::number(s.table_size));
+  cam.set("azimuth", Json::number(o.azimuth_deg));
+  cam.set("elevation", Json::number(o.elevation_deg));
+  cam.set("zoom", Json::number(o.zoom));
+  cam.set("fov", Json::number(o.fov_deg));
+  cam.set("ortho", Json::boolean(o.ortho));
+  cam.set("pan", numbers({o.pan_x, o.pan_y}));
+  j.set("camera", std::move(cam));
+
+  const SceneSettings& sc = s.scene;
+  j.set("method", Json::string(method_name(sc.method)));
+  j.set("step", Json::number(sc.step));
+  j.set("threshold", sc.threshold ? Json::number(*sc.threshold) : Json());
+  j.set("window", sc.window ? numbers({sc.window->lo, sc.window->hi}) : Json());
+  j.set("table_size", Json::number(sc.table_size));
+
+  const EngineSettings& en = s.engine;
+  j.set("ert", Json::number(double(en.ert)));
+  j.set("ess", Json::boolean(en.ess));
+  j.set("threads", Json::number(en.threads));
+  j.set("isa", Json::string(isa_name(en.isa)));
+  j.set("layout", en.layout ? Json::string(layout_name(*en.layout)) : Json());
+
+  const Shading& l = s.shading;
   Json sh = Json::object();
-  sh.set("on", Json::boolean(s.shading.on));
-  sh.set("ambient", Json::number(s.shading.ambient));
-  sh.set("diffuse", Json::number(s.shading.diffuse));
-  sh.set("specular", Json::number(s.shading.specular));
-  sh.set("specular_power", Json::number(s.shading.specular_power));
-  sh.set("light", Json::string(light_name(s.shading)));
-  sh.set("segments", Json::string(segment_lighting_name(s.shading.segments)));
+  sh.set("on", Json::boolean(l.on));
+  sh.set("ambient", Json::number(l.ambient));
+  sh.set("diffuse", Json::number(l.diffuse));
+  sh.set("specular", Json::number(l.specular));
+  sh.set("specular_power", Json::number(l.specular_power));
+  sh.set("light", Json::string(l.headlight ? std::string("head")
+                                             : "fixed:" + exact(l.light_azimuth) + "," + exact(l.light_elevation)));
+  sh.set("segments", Json::string(segment_lighting_name(l.segments)));
+  sh.set("gradient_opacity", Json::string(l.gradient_opacity ? exact(l.gradient_lo) + "," + exact(l.gradient_hi)
+                                                             : std::string("off")));
   j.set("shading", std::move(sh));
+  j.set("target_fps", Json::number(s.target_fps));
   return j;
 }
 
 // [SECTION] Files
 
-Session load_session(const std::string& path) {
+Settings load_session(const std::string& path) {
   fs::path dir = fs::path(path).parent_path();
-  return session_from_json(Json::parse(read_text_file(path), path), path, dir.empty() ? fs::path(".").string() : dir.string());
+  return settings_from_json(Json::parse(read_text_file(path), path), path, dir.empty() ? fs::path(".").string() : dir.string());
 }
 
-void save_session(const Session& s, const std::string& path) {
-  Session out = s;
-  // Store the volume relative to the session's folder when it lies inside it, so that a folder
-  // holding both can be moved.
-  if (out.volume.rfind("builtin:", 0) != 0 && !out.volume.empty()) {
-    std::error_code ec;
-    fs::path vol = fs::absolute(out.volume, ec).lexically_normal();
-    fs::path dir = fs::absolute(fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path(), ec)
-                       .lexically_normal();
-    fs::path rel = vol.lexically_relative(dir);
-    if (!ec && !rel.empty() && rel.native().rfind("..", 0) != 0) out.volume = rel.string();
-    else if (!ec) out.volume = vol.string();
-  }
+void save_session(const Settings& s, const std::string& path) {
+  Settings out = s;
+  // Store the volume (and a TF file) relative to the session's folder when it lies inside it, so
+  // that a folder holding both can be moved.
+  std::error_code ec;
+  const fs::path dir =
+      fs::absolute(fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path(), ec)
+          .lexically_normal();
+  auto relative = [&](std::string& p) {
+    if (ec || p.empty() || p.rfind("builtin:", 0) == 0) return;
+    std::error_code e;
+    const fs::path abs = fs::absolute(p, e).lexically_normal();
+    if (e) return;
+    const fs::path rel = abs.lexically_relative(dir);
+    p = !rel.empty() && rel.native().rfind("..", 0) != 0 ? rel.string() : abs.string();
+  };
+  relative(out.volume);
+  if (out.tf_path) relative(*out.tf_path);
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary);
     if (!f) throw Error(path + ": cannot write file");
-    f << session_to_json(out).dump() << "\n";
+    f << settings_to_json(out).dump() << "\n";
     if (!f) {
       f.close();
       std::remove(tmp.c_str());
       throw Error(path + ": write error");
     }
   }
-  std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) {
     std::remove(tmp.c_str());

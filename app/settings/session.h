@@ -1,58 +1,34 @@
-// A session file (JSON): everything needed to reproduce a view. Used by `--session FILE` on all
-// commands and by the viewer's Save/Load session.
+// A session file: the settings (settings.h) as JSON, everything needed to reproduce a view.
+// Used by `--session FILE` on all commands and by the viewer's Save/Load session. The JSON form
+// of every setting is here and only here (session.cpp).
 //
 // {"volume": "path or builtin:NAME", "raw": {"dims": [x,y,z], "type": "uint8", "endian": "little",
-//  "spacing": [sx,sy,sz]}, "tf": {...transfer function JSON...},
-//  "camera": {"orientation": [w,x,y,z], "zoom": 1, "fov": 30, "ortho": false, "pan": [x,y]},
-//  "method": "preint", "step": 0.5, "threshold": 32 | null, "ert": 0.004, "ess": true,
-//  "window": [lo,hi] | null, "table_size": 256}
-// Relative volume paths resolve against the session file's folder.
+//  "spacing": [sx,sy,sz]}, "tf": {...transfer function JSON...} | "TF file",
+//  "camera": {"orientation": [w,x,y,z], "azimuth": 0, "elevation": 0, "zoom": 1, "fov": 30,
+//             "ortho": false, "pan": [x,y]},
+//  "method": "preint-full", "step": 0.5, "threshold": 32 | null, "window": [lo,hi] | null,
+//  "table_size": 256, "ert": 0.004, "ess": true, "threads": 0, "isa": "auto",
+//  "layout": "plain" | null, "shading": {"on", "ambient", "diffuse", "specular",
+//  "specular_power", "light", "segments", "gradient_opacity"}, "target_fps": 30}
+// Every key but "volume" may be left out (its setting keeps its default), so files written
+// before a key existed still load. Relative volume and TF paths resolve against the session
+// file's folder.
 #pragma once
 
-#include <array>
-#include <optional>
 #include <string>
 
-#include "camera.h"
-#include "lighting.h"
-#include "tables.h"
-#include "transfer_function.h"
-#include "io/volume_io.h"
+#include "settings.h"
 
 namespace tauview {
 
 class Json;
 
-// A camera orientation as a unit quaternion (w, x, y, z) rotating camera space (right = +x,
-// up = +y, backward = +z) into world space, plus the framing parameters.
-struct ViewState {
-  std::array<double, 4> orientation{1, 0, 0, 0};
-  double zoom = 1, fov_deg = 30;
-  bool ortho = false;
-  double pan_x = 0, pan_y = 0;
-};
-ViewState view_from_orbit(const OrbitParams& p);
-Camera camera_from_view(const ViewState& v, double radius);
-
-struct Session {
-  std::string volume;
-  RawOptions raw;
-  std::optional<TransferFunction> tf;  // absent: the volume's default TF
-  ViewState view;
-  Method method = Method::preint;
-  double step = 0.5;
-  std::optional<double> threshold;
-  float ert = 0.004f;
-  bool ess = true;
-  std::optional<DataWindow> window;
-  int table_size = 256;
-  Shading shading;  // "shading": {"on", "ambient", "diffuse", "specular", "specular_power", "light"}
-};
-
-// Throw Error("<path>: ...") naming the bad key and problem.
-Session session_from_json(const Json& j, const std::string& what, const std::string& base_dir);
-Json session_to_json(const Session& s);
-Session load_session(const std::string& path);
-void save_session(const Session& s, const std::string& path);
+// Throw Error("<what>: ...") naming the bad key and problem.
+Settings settings_from_json(const Json& j, const std::string& what, const std::string& base_dir);
+Json settings_to_json(const Settings& s);
+Settings load_session(const std::string& path);
+// Writes atomically (a temporary file renamed); the volume and TF paths are stored relative to
+// the session's folder when they lie inside it.
+void save_session(const Settings& s, const std::string& path);
 
 }  // namespace tauview

@@ -28,6 +28,7 @@ struct RawOptions {
   SampleType type = SampleType::u8;
   bool big_endian = false;
   std::optional<Vec3> spacing;                 // overrides the header's spacing for any format
+  bool operator==(const RawOptions&) const = default;
 };
 
 // Progress callback: fraction in [0, 1]. May be empty. Called from the loading thread.

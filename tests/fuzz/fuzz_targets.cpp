@@ -74,9 +74,9 @@ int paraview(const uint8_t* data, size_t size) {
 
 int session(const uint8_t* data, size_t size) {
   return guarded([&] {
-    Session s = session_from_json(Json::parse(text(data, size), "fuzz.json"), "fuzz.json", "");
-    Session back = session_from_json(session_to_json(s), "again.json", "");
-    camera_from_view(back.view, 1.0);
+    Settings s = settings_from_json(Json::parse(text(data, size), "fuzz.json"), "fuzz.json", "");
+    Settings back = settings_from_json(settings_to_json(s), "again.json", "");
+    camera_for(back.camera, 1.0);
   });
 }
 

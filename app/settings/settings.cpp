@@ -1,0 +1,81 @@
+#include "settings.h"
+
+#include <cmath>
+
+namespace tauview {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Rotation matrix with columns c0, c1, c2 to a unit quaternion (w, x, y, z); Shepperd's method
+// picks the largest of the four squared components for stability.
+std::array<double, 4> quat_from_columns(Vec3 c0, Vec3 c1, Vec3 c2) {
+  double m00 = c0.x, m10 = c0.y, m20 = c0.z, m01 = c1.x, m11 = c1.y, m21 = c1.z, m02 = c2.x, m12 = c2.y, m22 = c2.z;
+  double tr = m00 + m11 + m22;
+  std::array<double, 4> q{};
+  if (tr > 0) {
+    double s = 2 * std::sqrt(tr + 1);
+    q = {0.25 * s, (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s};
+  } else if (m00 > m11 && m00 > m22) {
+    double s = 2 * std::sqrt(1 + m00 - m11 - m22);
+    q = {(m21 - m12) / s, 0.25 * s, (m01 + m10) / s, (m02 + m20) / s};
+  } else if (m11 > m22) {
+    double s = 2 * std::sqrt(1 + m11 - m00 - m22);
+    q = {(m02 - m20) / s, (m01 + m10) / s, 0.25 * s, (m12 + m21) / s};
+  } else {
+    double s = 2 * std::sqrt(1 + m22 - m00 - m11);
+    q = {(m10 - m01) / s, (m02 + m20) / s, (m12 + m21) / s, 0.25 * s};
+  }
+  if (q[0] < 0) q = {-q[0], -q[1], -q[2], -q[3]};  // one canonical sign
+  return q;
+}
+
+}  // namespace
+
+std::array<double, 4> orientation_of_orbit(double azimuth_deg, double elevation_deg) {
+  const double az = azimuth_deg * kPi / 180.0, el = elevation_deg * kPi / 180.0;
+  // The same frame orbit_camera builds.
+  const Vec3 back{std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
+  const Vec3 right{std::cos(az), 0, -std::sin(az)};
+  const Vec3 up = cross(back, right);
+  return quat_from_columns(right, up, back);
+}
+
+Camera camera_for(const CameraSettings& c, double radius) {
+  const OrbitParams& o = c.orbit;
+  if (!c.orientation) return orbit_camera(o, radius);
+  auto q = *c.orientation;
+  double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (!(n > 0) || !std::isfinite(n)) q = {1, 0, 0, 0}, n = 1;
+  const double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
+  const Vec3 right{1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)};
+  const Vec3 up{2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)};
+  const Vec3 back{2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)};
+  return framed_camera(right, up, back, o.zoom, o.fov_deg, o.ortho, o.pan_x, o.pan_y, radius);
+}
+
+BakeParams bake_params_for(const Settings& s, const Volume& v) {
+  const SceneSettings& sc = s.scene;
+  return bake_params(sc.method, sc.step, sc.threshold, sc.window ? *sc.window : default_window(v), sc.table_size,
+                     s.shading.on);
+}
+
+Scene make_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf, const Settings& s) {
+  const BakeParams p = bake_params_for(s, volume->volume());
+  return bake_scene(std::move(volume), tf, p);
+}
+
+RenderOptions render_options_for(const Settings& s) {
+  RenderOptions o;
+  o.method = s.scene.method;
+  o.ert = s.engine.ert;
+  o.ess = s.engine.ess;
+  o.threads = s.engine.threads;
+  o.isa = s.engine.isa;
+  o.layout = s.engine.layout.value_or(Layout::plain);
+  o.shading = s.shading;
+  return o;
+}
+
+}  // namespace tauview
