@@ -38,9 +38,9 @@
 namespace tauview::ui {
 
 struct ViewerConfig {
-  // What to show and how (settings.h): the volume (empty: the built-in nested spheres), its TF
-  // (a tf_path is read when the volume is loaded), camera, scene, engine (no layout: the viewer
-  // chooses by memory), lighting and the governor's target.
+  // What to show and how (settings.h): the volume (empty: kDefaultBuiltin, lit by its look),
+  // its TF (a tf_path is read when the volume is loaded), camera, scene, engine (no layout: the
+  // viewer chooses by memory), lighting and the governor's target.
   Settings settings;
   std::array<float, 3> background{0.08f, 0.085f, 0.1f};
   std::optional<std::array<int, 2>> window_size;  // default: saved size, else 1280x800
