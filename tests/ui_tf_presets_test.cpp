@@ -225,8 +225,8 @@ TEST(TfPresets, CtPresetsCarrySlicersLighting) {
 // a preset without lighting leaves it on.
 TEST(TfPresets, ChoosingACtPresetLightsTheViewer) {
   ViewerConfig cfg;
-  cfg.volume = "builtin:ramp";
-  cfg.options.threads = 2;
+  cfg.settings.volume = "builtin:ramp";
+  cfg.settings.engine.threads = 2;
   ViewerController c(cfg);
   c.set_view_size(32, 24);
   c.start();
