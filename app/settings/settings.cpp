@@ -2,33 +2,20 @@
 
 #include <cmath>
 
+#include <glm/gtc/quaternion.hpp>
+
 namespace tauview {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Rotation matrix with columns c0, c1, c2 to a unit quaternion (w, x, y, z); Shepperd's method
-// picks the largest of the four squared components for stability.
+// Rotation matrix with columns c0, c1, c2 to a unit quaternion (w, x, y, z), by GLM's
+// quat_cast (which picks the largest component for stability), with one canonical sign.
 std::array<double, 4> quat_from_columns(Vec3 c0, Vec3 c1, Vec3 c2) {
-  double m00 = c0.x, m10 = c0.y, m20 = c0.z, m01 = c1.x, m11 = c1.y, m21 = c1.z, m02 = c2.x, m12 = c2.y, m22 = c2.z;
-  double tr = m00 + m11 + m22;
-  std::array<double, 4> q{};
-  if (tr > 0) {
-    double s = 2 * std::sqrt(tr + 1);
-    q = {0.25 * s, (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s};
-  } else if (m00 > m11 && m00 > m22) {
-    double s = 2 * std::sqrt(1 + m00 - m11 - m22);
-    q = {(m21 - m12) / s, 0.25 * s, (m01 + m10) / s, (m02 + m20) / s};
-  } else if (m11 > m22) {
-    double s = 2 * std::sqrt(1 + m11 - m00 - m22);
-    q = {(m02 - m20) / s, (m01 + m10) / s, 0.25 * s, (m12 + m21) / s};
-  } else {
-    double s = 2 * std::sqrt(1 + m22 - m00 - m11);
-    q = {(m10 - m01) / s, (m02 + m20) / s, (m12 + m21) / s, 0.25 * s};
-  }
-  if (q[0] < 0) q = {-q[0], -q[1], -q[2], -q[3]};  // one canonical sign
-  return q;
+  glm::dquat q = glm::quat_cast(glm::dmat3(c0, c1, c2));
+  if (q.w < 0) q = -q;
+  return {q.w, q.x, q.y, q.z};
 }
 
 }  // namespace
