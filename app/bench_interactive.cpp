@@ -279,9 +279,19 @@ void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<D
     else out.psnr_median = 99.0;  // identical: reported as 99 dB
   }
   if (final_frame && final_frame->tag >= 1 && final_frame->tag <= views.size()) {
-    const auto t = std::chrono::steady_clock::now();
-    const Frame ref = full_render(renderer, views[final_frame->tag - 1]);
-    out.full_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    Frame ref = full_render(renderer, views[final_frame->tag - 1]);
+    // One full frame: the median of three renders into the reused frame, as the viewer's pooled
+    // frames are (a single render into a new frame also timed its zero-fill and page faults).
+    const ViewState& v = views[final_frame->tag - 1];
+    RenderOptions o = v.options;
+    o.width = v.view_w, o.height = v.view_h;
+    std::vector<double> full;
+    for (int rep = 0; rep < 3; ++rep) {
+      const auto t = std::chrono::steady_clock::now();
+      renderer.render(*v.scene, v.camera, o, ref);
+      full.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
+    }
+    out.full_ms = percentile(full, 50);
     out.final_identical = final_frame->frame->width == ref.width && final_frame->frame->height == ref.height &&
                           std::memcmp(final_frame->frame->rgba.data(), ref.rgba.data(), ref.rgba.size() * sizeof(float)) == 0;
   }
