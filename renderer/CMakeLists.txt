@@ -4,6 +4,7 @@
 add_library(tauview_renderer STATIC
   builtin_look.cpp
   camera.cpp
+  isa.cpp
   json.cpp
   lighting.cpp
   prepared_volume.cpp

@@ -19,22 +19,7 @@ namespace tauview {
 
 // [SECTION] ISA names and detection
 
-const char* isa_name(Isa i) {
-  switch (i) {
-    case Isa::scalar: return "scalar";
-    case Isa::sse4: return "sse4";
-    case Isa::avx2: return "avx2";
-    case Isa::avx512: return "avx512";
-    case Isa::automatic: return "auto";
-  }
-  return "?";
-}
-
-Isa parse_isa(const std::string& name) {
-  for (Isa i : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512, Isa::automatic})
-    if (name == isa_name(i)) return i;
-  throw Error("unknown ISA '" + name + "' (expected scalar, sse4, avx2, avx512 or auto)");
-}
+// isa_name and parse_isa: isa.cpp (the session code and its fuzz target need only the names).
 
 bool cpu_supports(Isa isa) {
 #if defined(__x86_64__) || defined(__i386__)

@@ -16,7 +16,8 @@ flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,addre
 # The parsers under test and what they need; ITK is left out (read_itk throws without it).
 sources=(renderer/json.cpp renderer/transfer_function.cpp renderer/volume.cpp renderer/tables.cpp
          renderer/tables_full.cpp renderer/lighting.cpp renderer/builtin_look.cpp
-         renderer/camera.cpp renderer/io/volume_io.cpp renderer/io/header_probe.cpp renderer/io/dat_reader.cpp
+         renderer/camera.cpp renderer/isa.cpp renderer/prepared_volume.cpp app/settings/settings.cpp
+         renderer/io/volume_io.cpp renderer/io/header_probe.cpp renderer/io/dat_reader.cpp
          renderer/io/itk_reader.cpp renderer/io/paraview_tf.cpp app/settings/session.cpp tests/fuzz/fuzz_targets.cpp)
 objs=()
 pids=()

@@ -42,17 +42,6 @@ Camera camera_for(const CameraSettings& c, double radius) {
   return framed_camera(right, up, back, o.zoom, o.fov_deg, o.ortho, o.pan_x, o.pan_y, radius);
 }
 
-BakeParams bake_params_for(const Settings& s, const Volume& v) {
-  const SceneSettings& sc = s.scene;
-  return bake_params(sc.method, sc.step, sc.threshold, sc.window ? *sc.window : default_window(v), sc.table_size,
-                     s.shading.on);
-}
-
-Scene make_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf, const Settings& s) {
-  const BakeParams p = bake_params_for(s, volume->volume());
-  return bake_scene(std::move(volume), tf, p);
-}
-
 RenderOptions render_options_for(const Settings& s) {
   RenderOptions o;
   o.method = s.scene.method;
