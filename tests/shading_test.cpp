@@ -174,12 +174,16 @@ TEST(ShadingSphere, OpaqueShellIsALambertDisc) {
 
 // [SECTION] Zero gradient: ambient only, no NaN
 
+// A constant 17^3 volume (zero gradient everywhere) with a constant TF, seen obliquely.
+struct ConstantScene {
+  std::shared_ptr<const PreparedVolume> pv = prepare(make_constant({17, 17, 17}, 120));
+  TransferFunction tf = test::constant_tf(0.2, 0.9, 0.5, 0.3);
+  Camera cam = orbit_camera(OrbitParams{.azimuth_deg = 20}, pv->volume().bounding_radius());
+};
+
 TEST(ShadingZeroGradient, AmbientOnly) {
-  auto pv = prepare(make_constant({17, 17, 17}, 120));
-  const TransferFunction tf = test::constant_tf(0.2, 0.9, 0.5, 0.3);
-  OrbitParams op;
-  op.azimuth_deg = 20;
-  const Camera cam = orbit_camera(op, pv->volume().bounding_radius());
+  const ConstantScene c;
+  const auto& [pv, tf, cam] = c;
   for (bool cell : {false, true})
     for (Method m : kAllMethods) {
       Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
@@ -237,11 +241,8 @@ TEST(ShadingGradientOpacity, RampScalesTheExtinctionByTheKnownFactor) {
 }
 
 TEST(ShadingGradientOpacity, ZeroGradientIsTransparentWhenLoIsPositive) {
-  auto pv = prepare(make_constant({17, 17, 17}, 120));
-  const TransferFunction tf = test::constant_tf(0.2, 0.9, 0.5, 0.3);
-  OrbitParams op;
-  op.azimuth_deg = 20;
-  const Camera cam = orbit_camera(op, pv->volume().bounding_radius());
+  const ConstantScene c;
+  const auto& [pv, tf, cam] = c;
   for (bool cell : {false, true})
     for (Method m : kAllMethods) {
       Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
