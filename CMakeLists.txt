@@ -30,6 +30,17 @@ if(NOT TAUVIEW_SANITIZER STREQUAL "")
   # GCC 12's -Wmaybe-uninitialized misfires on the sanitizers' instrumented code (in libstdc++'s
   # <regex> and std::function here): the Release build keeps the warning.
   target_compile_options(tauview_warnings INTERFACE -Wno-maybe-uninitialized)
+  # CI time (README, "CI"): the sanitizer trees compile at -O1 with line tables only (-g1), about
+  # half the compile time of RelWithDebInfo's -O2 -g; symbolised stack traces keep file:line,
+  # only the local variables are gone from the debugger. These come after
+  # CMAKE_CXX_FLAGS_<CONFIG> on the command line, so they override its -O2 -g (-DNDEBUG stays).
+  add_compile_options(-O1 -g1)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # One register-allocation region per function: the SIMD kernels' instrumented functions are
+    # huge and GCC's regional allocator took 40% of their compile (each kernel TU under ASan:
+    # 200 s at -O2 -g, 90 s at -O1 -g1, 50 s with this). Code quality only, no semantics.
+    add_compile_options(-fira-region=one)
+  endif()
 endif()
 if(TAUVIEW_SANITIZER STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -60,4 +71,17 @@ endif()
 if(TAUVIEW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # tests_threads: builds the test executables (tauview_test) labelled threads and what they
+  # link, nothing else. CI's TSan pass runs only `ctest -L threads`, so it builds this instead of
+  # the whole tree (half its translation units). ctest lists a gtest_discover_tests executable
+  # that is not built as <name>_NOT_BUILT without labels, so a threads test added outside
+  # tauview_test would silently drop out of that pass: add them through tauview_test.
+  add_custom_target(tests_threads)
+  get_directory_property(tauview_test_dir_targets DIRECTORY tests BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS tauview_test_dir_targets)
+    get_target_property(t_labels ${t} TAUVIEW_TEST_LABELS)
+    if(t_labels AND "threads" IN_LIST t_labels)
+      add_dependencies(tests_threads ${t})
+    endif()
+  endforeach()
 endif()

@@ -11,7 +11,7 @@ seconds=${1:-30}
 out=build/fuzz
 mkdir -p "$out/obj" "$out/corpus"
 cxx=${CXX_FUZZ:-clang++}
-flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
+flags=(-std=c++20 -O1 -gline-tables-only -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
        -fno-sanitize-recover=undefined -Irenderer -Irenderer/io -Iapp/settings -Itests -DTAUVIEW_HAVE_ITK=0 -DGLM_FORCE_CTOR_INIT)
 # The parsers under test and what they need; ITK is left out (read_itk throws without it).
 sources=(renderer/json.cpp renderer/transfer_function.cpp renderer/volume.cpp renderer/tables.cpp

@@ -16,6 +16,8 @@ function(tauview_test name)
   # gtest_discover_tests flattens a list of labels into separate properties, so several labels
   # are joined into one ("render-threads"); ctest -L takes a regex, so -L threads still finds it.
   string(REPLACE ";" "-" labels "${T_LABELS}")
+  # Read by the top-level tests_<label> build targets (CI's TSan pass builds tests_threads only).
+  set_property(TARGET ${name} PROPERTY TAUVIEW_TEST_LABELS "${T_LABELS}")
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}"
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp" DISCOVERY_TIMEOUT 60)
 endfunction()
