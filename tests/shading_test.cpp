@@ -36,6 +36,15 @@ Shading lit(double ka = 0.1, double kd = 0.7, double ks = 0.2, double p = 10) {
   return s;
 }
 
+// The kernels this CPU runs: scalar first, then every SIMD ISA (the known answers below hold
+// for each).
+std::vector<Isa> isas() {
+  std::vector<Isa> v{Isa::scalar};
+  for (Isa i : {Isa::sse4, Isa::avx2, Isa::avx512})
+    if (isa_available(i)) v.push_back(i);
+  return v;
+}
+
 // f = 40 + 3x + 2y + z on 24 x 20 x 18 voxels, anisotropic spacing.
 Volume ramp_volume() {
   Volume v;
@@ -74,29 +83,33 @@ TEST(ShadingRamp, EveryMethodIsDTimesColourPlusSTimesOpacity) {
     OrbitParams op;
     op.azimuth_deg = 35, op.elevation_deg = 20;
     const Camera cam = orbit_camera(op, v.bounding_radius());
-    for (Method m : kAllMethods) {
-      for (double d : {0.5, 0.9}) {
-        Scene s = make_scene(pv, tf, m, d, std::nullopt, std::nullopt, 256, true);
-        RenderOptions o = opts(m, 24, 24);
-        const Frame unlit = test::render(s, cam, o);
-        o.shading = sh;
-        const Frame shaded = test::render(s, cam, o);
-        double D, S;
-        expected_light(sh, cam, m == Method::reference ? n : nq, D, S);
-        float worst = 0, top = 0;
-        for (size_t i = 0; i < unlit.rgba.size(); i += 4) {
-          for (int ch = 0; ch < 3; ++ch) {
-            const double want = D * unlit.rgba[i + ch] + S * unlit.rgba[i + 3];
-            worst = std::max(worst, float(std::abs(shaded.rgba[i + ch] - want)));
+    for (Isa isa : isas())
+      for (Method m : kAllMethods) {
+        if (m == Method::reference && isa != Isa::scalar) continue;
+        for (double d : {0.5, 0.9}) {
+          Scene s = make_scene(pv, tf, m, d, std::nullopt, std::nullopt, 256, true);
+          RenderOptions o = opts(m, 24, 24);
+          o.isa = isa;
+          const Frame unlit = test::render(s, cam, o);
+          o.shading = sh;
+          const Frame shaded = test::render(s, cam, o);
+          double D, S;
+          expected_light(sh, cam, m == Method::reference ? n : nq, D, S);
+          float worst = 0, top = 0;
+          for (size_t i = 0; i < unlit.rgba.size(); i += 4) {
+            for (int ch = 0; ch < 3; ++ch) {
+              const double want = D * unlit.rgba[i + ch] + S * unlit.rgba[i + 3];
+              worst = std::max(worst, float(std::abs(shaded.rgba[i + ch] - want)));
+            }
+            worst = std::max(worst, std::abs(shaded.rgba[i + 3] - unlit.rgba[i + 3]));
+            top = std::max(top, unlit.rgba[i + 3]);
           }
-          worst = std::max(worst, std::abs(shaded.rgba[i + 3] - unlit.rgba[i + 3]));
-          top = std::max(top, unlit.rgba[i + 3]);
+          EXPECT_GT(top, 0.3f) << method_name(m);
+          // Float rounding only (the stored normal is the same at every voxel).
+          EXPECT_LT(worst, 2e-5f) << isa_name(isa) << " " << method_name(m) << " d " << d
+                                  << (head ? " headlight" : " fixed light");
         }
-        EXPECT_GT(top, 0.3f) << method_name(m);
-        // Float rounding only (the stored normal is the same at every voxel).
-        EXPECT_LT(worst, 2e-5f) << method_name(m) << " d " << d << (head ? " headlight" : " fixed light");
       }
-    }
   }
 }
 
@@ -131,45 +144,49 @@ TEST(ShadingSphere, OpaqueShellIsALambertDisc) {
   const Camera cam = orbit_camera(op, pv->volume().bounding_radius());
   const Shading sh = lit();
   const int W = 64;
-  for (bool cell : {false, true})
-    for (Method m : kAllMethods) {
-      // The field rises outwards: the ball inside R is opaque. The window keeps the TF's edge
-      // within one table entry (8 data units, 0.07 voxels at R).
-      Scene s = make_scene(pv, tf, m, 0.25, std::nullopt, DataWindow{0, 2047}, 256, true);
-      RenderOptions o = opts(m, W, W);
-      const Frame unlit = test::render(s, cam, o);
-      o.shading = sh;
-      if (cell) o.gradient_budget = 0;
-      if (cell && m == Method::reference) continue;
-      const Frame f = test::render(s, cam, o);
-      // Pixel centre -> world: the ortho view spans 2 * bounding radius.
-      const double half = pv->volume().bounding_radius();
-      float worst = 0;
-      int counted = 0;
-      for (int py = 0; py < W; ++py)
-        for (int px = 0; px < W; ++px) {
-          const double x = ((px + 0.5) / W * 2 - 1) * half, y = (1 - (py + 0.5) / W * 2) * half;
-          const double r2 = x * x + y * y;
-          if (r2 > 0.64 * R * R) continue;
-          const float* p = f.pixel(px, py);
-          const float* u = unlit.pixel(px, py);
-          if (p[3] < 0.999f) continue;
-          const double cosv = std::sqrt(1 - r2 / (R * R));
-          const double D = sh.ambient + sh.diffuse * cosv, S = sh.specular * std::pow(cosv, sh.specular_power);
-          // The 1D methods' unlit colour lacks self-attenuation (too bright for an opaque
-          // segment), so the disc is D times their unlit colour; the others' unlit colour is c.
-          for (int ch = 0; ch < 3; ++ch) {
-            worst = std::max(worst, float(std::abs(p[ch] - (u[ch] * D + S * u[3]))));
-            if (m == Method::standard || m == Method::preint_full || m == Method::reference)
-              worst = std::max(worst, float(std::abs(p[ch] - (col[ch] * D + S))));
+  for (Isa isa : isas())
+    for (bool cell : {false, true})
+      for (Method m : kAllMethods) {
+        if (m == Method::reference && isa != Isa::scalar) continue;
+        // The field rises outwards: the ball inside R is opaque. The window keeps the TF's edge
+        // within one table entry (8 data units, 0.07 voxels at R).
+        Scene s = make_scene(pv, tf, m, 0.25, std::nullopt, DataWindow{0, 2047}, 256, true);
+        RenderOptions o = opts(m, W, W);
+        o.isa = isa;
+        const Frame unlit = test::render(s, cam, o);
+        o.shading = sh;
+        if (cell) o.gradient_budget = 0;
+        if (cell && m == Method::reference) continue;
+        const Frame f = test::render(s, cam, o);
+        // Pixel centre -> world: the ortho view spans 2 * bounding radius.
+        const double half = pv->volume().bounding_radius();
+        float worst = 0;
+        int counted = 0;
+        for (int py = 0; py < W; ++py)
+          for (int px = 0; px < W; ++px) {
+            const double x = ((px + 0.5) / W * 2 - 1) * half, y = (1 - (py + 0.5) / W * 2) * half;
+            const double r2 = x * x + y * y;
+            if (r2 > 0.64 * R * R) continue;
+            const float* p = f.pixel(px, py);
+            const float* u = unlit.pixel(px, py);
+            if (p[3] < 0.999f) continue;
+            const double cosv = std::sqrt(1 - r2 / (R * R));
+            const double D = sh.ambient + sh.diffuse * cosv, S = sh.specular * std::pow(cosv, sh.specular_power);
+            // The 1D methods' unlit colour lacks self-attenuation (too bright for an opaque
+            // segment), so the disc is D times their unlit colour; the others' unlit colour is c.
+            for (int ch = 0; ch < 3; ++ch) {
+              worst = std::max(worst, float(std::abs(p[ch] - (u[ch] * D + S * u[3]))));
+              if (m == Method::standard || m == Method::preint_full || m == Method::reference)
+                worst = std::max(worst, float(std::abs(p[ch] - (col[ch] * D + S))));
+            }
+            ++counted;
           }
-          ++counted;
-        }
-      EXPECT_GT(counted, 250) << method_name(m);
-      // Precomputed: the surface is met up to a sample (d = 0.25) inside R; the cell gradient of
-      // a quadratic is off by up to half a voxel along each axis.
-      EXPECT_LT(worst, cell ? 0.05f : 0.02f) << method_name(m) << (cell ? " cell gradients" : "");
-    }
+        EXPECT_GT(counted, 250) << method_name(m);
+        // Precomputed: the surface is met up to a sample (d = 0.25) inside R; the cell gradient of
+        // a quadratic is off by up to half a voxel along each axis.
+        EXPECT_LT(worst, cell ? 0.05f : 0.02f) << isa_name(isa) << " " << method_name(m)
+                                                << (cell ? " cell gradients" : "");
+      }
 }
 
 // [SECTION] Zero gradient: ambient only, no NaN
@@ -184,22 +201,26 @@ struct ConstantScene {
 TEST(ShadingZeroGradient, AmbientOnly) {
   const ConstantScene c;
   const auto& [pv, tf, cam] = c;
-  for (bool cell : {false, true})
-    for (Method m : kAllMethods) {
-      Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
-      RenderOptions o = opts(m, 16, 16);
-      const Frame unlit = test::render(s, cam, o);
-      o.shading = lit(0.3);
-      if (cell) o.gradient_budget = 0;
-      const Frame shaded = test::render(s, cam, o);
-      float worst = 0;
-      for (size_t i = 0; i < unlit.rgba.size(); ++i) {
-        ASSERT_TRUE(std::isfinite(shaded.rgba[i])) << method_name(m);
-        const float want = i % 4 == 3 ? unlit.rgba[i] : 0.3f * unlit.rgba[i];
-        worst = std::max(worst, std::abs(shaded.rgba[i] - want));
+  for (Isa isa : isas())
+    for (bool cell : {false, true})
+      for (Method m : kAllMethods) {
+        if (m == Method::reference && isa != Isa::scalar) continue;
+        Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
+        RenderOptions o = opts(m, 16, 16);
+        o.isa = isa;
+        const Frame unlit = test::render(s, cam, o);
+        o.shading = lit(0.3);
+        if (cell) o.gradient_budget = 0;
+        const Frame shaded = test::render(s, cam, o);
+        const std::string name = std::string(isa_name(isa)) + " " + method_name(m) + (cell ? " cell gradients" : "");
+        float worst = 0;
+        for (size_t i = 0; i < unlit.rgba.size(); ++i) {
+          ASSERT_TRUE(std::isfinite(shaded.rgba[i])) << name;
+          const float want = i % 4 == 3 ? unlit.rgba[i] : 0.3f * unlit.rgba[i];
+          worst = std::max(worst, std::abs(shaded.rgba[i] - want));
+        }
+        EXPECT_LT(worst, 1e-6f) << name;
       }
-      EXPECT_LT(worst, 1e-6f) << method_name(m);
-    }
 }
 
 // [SECTION] Gradient opacity: a known factor on the ramp, transparency where the gradient is zero
@@ -223,37 +244,44 @@ TEST(ShadingGradientOpacity, RampScalesTheExtinctionByTheKnownFactor) {
   OrbitParams op;
   op.azimuth_deg = 35, op.elevation_deg = 20;
   const Camera cam = orbit_camera(op, v.bounding_radius());
-  for (Method m : kAllMethods)
-    for (double d : {0.5, 0.9}) {
-      RenderOptions o = opts(m, 24, 24);
-      o.shading = lit();
-      const Frame want = test::render(make_scene(pv, scaled, m, d, std::nullopt, std::nullopt, 256, true), cam, o);
-      o.shading.gradient_opacity = true, o.shading.gradient_lo = lo, o.shading.gradient_hi = hi;
-      Scene s = make_scene(pv, tf, m, d, std::nullopt, std::nullopt, 256, true);
-      const Frame got = test::render(s, cam, o);
-      o.shading.gradient_opacity = false;
-      const Frame off = test::render(s, cam, o);
-      // Float rounding of the tables and of 1 - (1 - alpha)^f; the factor itself moves the
-      // image by far more.
-      EXPECT_LT(compare(got, want).max, 2e-4f) << method_name(m) << " d " << d;
-      EXPECT_GT(compare(off, want).max, 0.02f) << method_name(m) << " d " << d;
-    }
+  for (Isa isa : isas())
+    for (Method m : kAllMethods)
+      for (double d : {0.5, 0.9}) {
+        if (m == Method::reference && isa != Isa::scalar) continue;
+        RenderOptions o = opts(m, 24, 24);
+        o.isa = isa;
+        o.shading = lit();
+        const Frame want = test::render(make_scene(pv, scaled, m, d, std::nullopt, std::nullopt, 256, true), cam, o);
+        o.shading.gradient_opacity = true, o.shading.gradient_lo = lo, o.shading.gradient_hi = hi;
+        Scene s = make_scene(pv, tf, m, d, std::nullopt, std::nullopt, 256, true);
+        const Frame got = test::render(s, cam, o);
+        o.shading.gradient_opacity = false;
+        const Frame off = test::render(s, cam, o);
+        // Float rounding of the tables and of 1 - (1 - alpha)^f; the factor itself moves the
+        // image by far more.
+        EXPECT_LT(compare(got, want).max, 2e-4f) << isa_name(isa) << " " << method_name(m) << " d " << d;
+        EXPECT_GT(compare(off, want).max, 0.02f) << isa_name(isa) << " " << method_name(m) << " d " << d;
+      }
 }
 
 TEST(ShadingGradientOpacity, ZeroGradientIsTransparentWhenLoIsPositive) {
   const ConstantScene c;
   const auto& [pv, tf, cam] = c;
-  for (bool cell : {false, true})
-    for (Method m : kAllMethods) {
-      Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
-      RenderOptions o = opts(m, 16, 16);
-      o.shading = lit();
-      if (cell) o.gradient_budget = 0;
-      EXPECT_GT(test::render(s, cam, o).rgba[(8 * 16 + 8) * 4 + 3], 0.5f) << method_name(m);
-      o.shading.gradient_opacity = true, o.shading.gradient_lo = 0.5, o.shading.gradient_hi = 1;
-      const Frame f = test::render(s, cam, o);
-      for (float x : f.rgba) ASSERT_EQ(x, 0.0f) << method_name(m) << (cell ? " cell gradients" : "");
-    }
+  for (Isa isa : isas())
+    for (bool cell : {false, true})
+      for (Method m : kAllMethods) {
+        if (m == Method::reference && isa != Isa::scalar) continue;
+        Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
+        RenderOptions o = opts(m, 16, 16);
+        o.isa = isa;
+        o.shading = lit();
+        if (cell) o.gradient_budget = 0;
+        const std::string name = std::string(isa_name(isa)) + " " + method_name(m) + (cell ? " cell gradients" : "");
+        EXPECT_GT(test::render(s, cam, o).rgba[(8 * 16 + 8) * 4 + 3], 0.5f) << name;
+        o.shading.gradient_opacity = true, o.shading.gradient_lo = 0.5, o.shading.gradient_hi = 1;
+        const Frame f = test::render(s, cam, o);
+        for (float x : f.rgba) ASSERT_EQ(x, 0.0f) << name;
+      }
 }
 
 TEST(ShadingGradientOpacity, ParseAndValidate) {
@@ -404,6 +432,60 @@ TEST(ShadingSimd, EveryIsaMatchesScalar) {
           ++tested;
         }
       }
+  }
+  if (!tested) GTEST_SKIP() << "no SIMD kernel on this CPU";
+}
+
+// Gradient opacity (over the precomputed magnitudes and over the cell gradient's own) and the
+// cell-gradient fallback, forced on these small volumes by a zero gradient budget, on plain and
+// redundant samples of 8 and 16 bits. Same metric and bound as above.
+TEST(ShadingSimd, GradientOpacityAndCellGradientsMatchScalar) {
+  const auto ml = prepare(make_builtin("marschner-lobb"));
+  const auto ml16 = prepare(test::to_u16(make_builtin("marschner-lobb"), 5, 13));
+  const TransferFunction tf = parse_tf(kTf, "tf");
+  enum Variant { go, cell_plain, cell_redundant, cell_go, kVariants };
+  const char* names[] = {"go", "cell_plain", "cell_redundant", "cell_go"};
+  int tested = 0;
+  for (Isa isa : isas()) {
+    if (isa == Isa::scalar) continue;
+    for (Method m : kTableMethods)
+      for (int vol = 0; vol < 2; ++vol)
+        for (int v = 0; v < kVariants; ++v) {
+          const auto& pv = vol == 0 ? ml : ml16;
+          OrbitParams op;
+          op.azimuth_deg = 25 + 20 * vol, op.elevation_deg = 15, op.ortho = vol == 1;
+          const Camera cam = orbit_camera(op, pv->volume().bounding_radius());
+          Scene s = make_scene(pv, tf, m, vol == 0 ? 0.45 : 0.9, vol == 1 ? std::optional<double>(70.0) : std::nullopt,
+                               std::nullopt, 256, true);
+          RenderOptions o = opts(m, 37, 29);
+          o.ert = vol == 1 ? 0.004f : 0.0f;
+          o.shading = lit();
+          // The constant segment lighting once, with both gradient opacity and cell gradients.
+          if (v == cell_go) o.shading.segments = SegmentLighting::constant;
+          if (v == go || v == cell_go) {
+            // A range inside the volume's magnitudes, so f takes every value in [0, 1].
+            const double top = pv->gradient_magnitude_max();
+            o.shading.gradient_opacity = true, o.shading.gradient_lo = 0.1 * top, o.shading.gradient_hi = 0.5 * top;
+          }
+          if (v != go) o.gradient_budget = 0;
+          if (v == cell_redundant) o.layout = Layout::redundant;
+          const Frame want = test::render(s, cam, o);
+          o.isa = isa;
+          const Frame got = test::render(s, cam, o);
+          o.ess = false;
+          const Frame got_no_ess = test::render(s, cam, o);
+          const std::string name = std::string(isa_name(isa)) + "_" + method_name(m) + "_" + std::to_string(vol) +
+                                   "_" + names[v];
+          const float diff = compare(got, want).max;
+          if (diff > 1e-6f) test::write_failure_images("shading_" + name, got, want);
+          EXPECT_LE(diff, 1e-6f) << name;
+          EXPECT_TRUE(identical(got, got_no_ess)) << name << " ESS on/off";
+          if (v == go || v == cell_go) {  // the factor matters: the image without it differs
+            o.shading.gradient_opacity = false;
+            EXPECT_GT(compare(test::render(s, cam, o), got).max, 0.01f) << name;
+          }
+          ++tested;
+        }
   }
   if (!tested) GTEST_SKIP() << "no SIMD kernel on this CPU";
 }

@@ -72,12 +72,9 @@ inline void cell_pos_v(const Consts& k, F x, F y, F z, I& ix, I& iy, I& iz, F& f
   cell_coord_v(z, k.nz1, k.nz2, iz, fz);
 }
 
+// The 8 trilinear corners of cell (ix, iy, iz), in kernel.h's corner order, as integers.
 template <Store S>
-__attribute__((noinline)) F sample_v(const Consts& k, F x, F y, F z) {
-  I ix, iy, iz;
-  F fx, fy, fz;
-  cell_pos_v(k, x, y, z, ix, iy, iz, fx, fy, fz);
-  I q[8];
+__attribute__((always_inline)) inline void corners_v(const Consts& k, I ix, I iy, I iz, I q[8]) {
   if constexpr (S == Store::plain8) {
     // 32-bit gathers of byte pairs (x, x+1). The two +z rows are read 2 bytes early so that no
     // gather reads past the last voxel.
@@ -111,6 +108,15 @@ __attribute__((noinline)) F sample_v(const Consts& k, F x, F y, F z) {
       q[2 * p] = g & mask, q[2 * p + 1] = srl<16>(g);
     }
   }
+}
+
+template <Store S>
+__attribute__((noinline)) F sample_v(const Consts& k, F x, F y, F z) {
+  I ix, iy, iz;
+  F fx, fy, fz;
+  cell_pos_v(k, x, y, z, ix, iy, iz, fx, fy, fz);
+  I q[8];
+  corners_v<S>(k, ix, iy, iz, q);
   F c00 = lerpv(to_f(q[0]), to_f(q[1]), fx), c10 = lerpv(to_f(q[2]), to_f(q[3]), fx);
   F c01 = lerpv(to_f(q[4]), to_f(q[5]), fx), c11 = lerpv(to_f(q[6]), to_f(q[7]), fx);
   F c0 = lerpv(c00, c10, fy), c1 = lerpv(c01, c11, fy);
@@ -719,9 +725,10 @@ void tile(const KernelContext& c, const Tile& t, float* out, TileStats& st) {
   const bool tables_ok = c.opts.method == Method::standard ? kt.point != nullptr && kt.color_tau != nullptr
                          : c.opts.method == Method::preint_full ? kt.full != nullptr && kt.summed != nullptr
                                                                : kt.summed != nullptr;
-  // Shaded frames need the precomputed gradients (the cell-gradient fallback is scalar only)
-  // and, for the pre-integrated methods, the moment table.
-  const bool shade_ok = !c.shade || ((c.shaded8 || c.shaded16) && (c.opts.method == Method::standard || kt.moment));
+  // Shaded frames need, for the pre-integrated methods, the moment table, and with gradient
+  // opacity over precomputed gradients, their magnitudes.
+  const bool shade_ok = !c.shade || ((c.opts.method == Method::standard || kt.moment) &&
+                                     (!c.light.go || c.gmag16 || !(c.shaded8 || c.shaded16)));
   if (!tables_ok || kt.size < 2 || !simd::indices_fit(c) || !shade_ok) {
     tile_scalar(c, t, out, st);
     return;

@@ -9,17 +9,24 @@
 
 // [SECTION] Sampling with gradients
 
-enum class GStore { g8, g16 };  // PreparedVolume::shaded8 / shaded16
+// Where a sample's gradient comes from: PreparedVolume::shaded8 / shaded16, or (cell) the
+// analytic gradient of the trilinear cell of the plain or redundant samples (the low-memory
+// fallback; its layout is a run-time choice inside the noinline sampler, one branch per sample).
+enum class GStore { g8, g16, cell };
 
-// A sample: its value and what its gradient is interpolated from. 8-bit: the 8 corner words
-// and the cell fractions, the gradient left to grad_v() (lit samples only: most samples are
-// never lit, and the gradient's decoding and 21 lerps are half a sample's work); 16-bit: the
-// gradient itself. Then its lighting, when a classified segment needs it.
+// A sample: its value and what its gradient is interpolated from. 8-bit: the 8 corner words,
+// the gradient left to grad_v() (lit samples only: most samples are never lit, and the
+// gradient's decoding and 21 lerps are half a sample's work); 16-bit: the gradient itself;
+// cell: the 8 corner values, the gradient left to grad_v() too. Then, when a classified
+// segment needs them, its lighting and gradient opacity's factor f.
 struct LitV {
   F s, g[3];
   I w[8];
+  F cv[8];  // cell: the corner values
   F fx, fy, fz;
+  I base;  // precomputed gradients: the cell's first voxel (gradient opacity's magnitudes)
   F D = fset(0.0f), S = fset(0.0f);  // set by light_v() only when a classified segment needs them
+  F f = fset(1.0f);                  // set by go_v() only with gradient opacity
 };
 
 inline F trilerp_v(const F c[8], F fx, F fy, F fz) {
@@ -29,23 +36,63 @@ inline F trilerp_v(const F c[8], F fx, F fy, F fz) {
   return lerpv(c0, c1, fz);
 }
 
+// The frame's constants of the gradients and gradient opacity (KernelContext's shading fields).
+struct ShadeConsts {
+  Store cell_store = Store::plain8;  // cell: the samples' layout
+  F grad_scale[3];                   // cell: voxel -> world units
+  F value_scale;                     // cell: data units per stored unit
+  const uint16_t* gmag = nullptr;    // precomputed: the magnitudes (PreparedVolume::gradient_magnitude16)
+  F gmag_scale, go_lo, go_inv;
+};
+
+inline ShadeConsts make_shade_consts(const KernelContext& c) {
+  ShadeConsts s;
+  s.cell_store = c.red8 ? Store::red8 : c.red16 ? Store::red16 : c.data8 ? Store::plain8 : Store::plain16;
+  for (int a = 0; a < 3; ++a) s.grad_scale[a] = fset(c.grad_scale[a]);
+  s.value_scale = fset(c.value_scale);
+  s.gmag = c.gmag16;
+  s.gmag_scale = fset(c.gmag_scale), s.go_lo = fset(c.light.go_lo), s.go_inv = fset(c.light.go_inv);
+  return s;
+}
+
+template <Store St>
+inline void cell_corners_v(const Consts& k, I ix, I iy, I iz, F v[8]) {
+  I q[8];
+  corners_v<St>(k, ix, iy, iz, q);
+  for (int c = 0; c < 8; ++c) v[c] = to_f(q[c]);
+}
+
 template <GStore S>
-__attribute__((noinline)) void sample_grad_v(const Consts& k, F x, F y, F z, LitV& o) {
+__attribute__((noinline)) void sample_grad_v(const Consts& k, const ShadeConsts& sk, F x, F y, F z, LitV& o) {
   I ix, iy, iz;
   F fx, fy, fz;
   cell_pos_v(k, x, y, z, ix, iy, iz, fx, fy, fz);
+  o.fx = fx, o.fy = fy, o.fz = fz;
+  F v[8];
+  if constexpr (S == GStore::cell) {
+    switch (sk.cell_store) {
+      case Store::plain8: cell_corners_v<Store::plain8>(k, ix, iy, iz, o.cv); break;
+      case Store::plain16: cell_corners_v<Store::plain16>(k, ix, iy, iz, o.cv); break;
+      case Store::red8: cell_corners_v<Store::red8>(k, ix, iy, iz, o.cv); break;
+      case Store::red16: cell_corners_v<Store::red16>(k, ix, iy, iz, o.cv); break;
+    }
+    // kernel_shading.h clamps every cell sample into the table (the identity map's skip holds
+    // for it too: a trilinear value lies between its corners).
+    const F sv = trilerp_v(o.cv, fx, fy, fz);
+    o.s = k.identity ? sv : vmin(vmax(sv * k.scale + k.offset, fset(0.0f)), k.top);
+    return;
+  }
   const I one = iset(1);
   const I base = (iz * k.ny + iy) * k.nx + ix;
+  o.base = base;
   const I off[8] = {base,        base + one,        base + k.sy,        base + k.sy + one,
                     base + k.sz, base + k.sz + one, base + k.sz + k.sy, base + k.sz + k.sy + one};
-  F v[8];
   if constexpr (S == GStore::g8) {
     // The corners (x, x + 1) of each of the four rows as one 64-bit load per lane: half the
     // gathered elements of a 32-bit gather per corner.
     for (int r = 0; r < 4; ++r)
       gather_pairs32(static_cast<const uint32_t*>(k.data), off[2 * r], o.w[2 * r], o.w[2 * r + 1]);
     for (int c = 0; c < 8; ++c) v[c] = to_f(o.w[c] & iset(0xFF));
-    o.fx = fx, o.fy = fy, o.fz = fz;
   } else {
     F q[3][8];
     for (int c = 0; c < 8; ++c) {
@@ -65,8 +112,10 @@ __attribute__((noinline)) void sample_grad_v(const Consts& k, F x, F y, F z, Lit
 
 // The gradient of an 8-bit sample from its corner words: the gradient's x, y, z as snorm8 in
 // bytes 1-3, each sign-extended by moving it to the top byte and shifting it back arithmetically.
+// Cell: kernel_shading.h's cell gradient, per axis the corner differences along it interpolated
+// over the other two fractions, in world units.
 template <GStore S>
-inline void grad_v(LitV& o) {
+inline void grad_v(const ShadeConsts& sk, LitV& o) {
   if constexpr (S == GStore::g8) {
     F q[3][8];
     for (int c = 0; c < 8; ++c) {
@@ -75,7 +124,36 @@ inline void grad_v(LitV& o) {
       q[2][c] = to_f(sra<24>(o.w[c]));
     }
     for (int a = 0; a < 3; ++a) o.g[a] = trilerp_v(q[a], o.fx, o.fy, o.fz);
+  } else if constexpr (S == GStore::cell) {
+    const F* v = o.cv;
+    const F dx[4] = {v[1] - v[0], v[3] - v[2], v[5] - v[4], v[7] - v[6]};
+    const F dy[4] = {v[2] - v[0], v[3] - v[1], v[6] - v[4], v[7] - v[5]};
+    const F dz[4] = {v[4] - v[0], v[5] - v[1], v[6] - v[2], v[7] - v[3]};
+    o.g[0] = lerpv(lerpv(dx[0], dx[1], o.fy), lerpv(dx[2], dx[3], o.fy), o.fz) * sk.grad_scale[0];
+    o.g[1] = lerpv(lerpv(dy[0], dy[1], o.fx), lerpv(dy[2], dy[3], o.fx), o.fz) * sk.grad_scale[1];
+    o.g[2] = lerpv(lerpv(dz[0], dz[1], o.fx), lerpv(dz[2], dz[3], o.fx), o.fy) * sk.grad_scale[2];
   }
+}
+
+// Gradient opacity's factor of a sample (lighting.h gradient_opacity_factor): the magnitude
+// interpolated from the precomputed ones (four gathers of corner pairs, as the plain 16-bit
+// samples), or the cell gradient's own (grad_v() first).
+template <GStore S>
+inline void go_v(const Consts& k, const ShadeConsts& sk, LitV& o) {
+  F mag;
+  if constexpr (S == GStore::cell) {
+    mag = vsqrt((o.g[0] * o.g[0] + o.g[1] * o.g[1]) + o.g[2] * o.g[2]) * sk.value_scale;
+  } else {
+    const I rows[4] = {o.base, o.base + k.sy, o.base + k.sz, o.base + k.sz + k.sy};
+    const I mask = iset(0xFFFF);
+    F m[8];
+    for (int r = 0; r < 4; ++r) {
+      const I g = gather32<2>(sk.gmag, rows[r]);
+      m[2 * r] = to_f(g & mask), m[2 * r + 1] = to_f(srl<16>(g));
+    }
+    mag = trilerp_v(m, o.fx, o.fy, o.fz) * sk.gmag_scale;
+  }
+  o.f = vmin(vmax((mag - sk.go_lo) * sk.go_inv, fset(0.0f)), fset(1.0f));
 }
 
 // [SECTION] The light model
@@ -145,6 +223,23 @@ inline void light_v(const LightV& L, const F g[3], F& D, F& S) {
   S = sel(has, L.ks * pw, fset(0.0f));
 }
 
+// lighting.h scale_alpha(): 1 - (1 - alpha)^f, 0 where f <= 0, 1 where 1 - alpha is below the
+// smallest normal float.
+inline F scale_alpha_v(F alpha, F f) {
+  const F one = fset(1.0f), zero = fset(0.0f);
+  const F t = one - alpha;
+  const F a = sel(t < fset(1.17549435e-38f), one, one - exp2_neg_v(f * log2_pos_v(t)));
+  return sel(zero < f, a, zero);
+}
+
+// kernel_shading.h scale_segment(): the extinction of a self-attenuated segment {e, alpha}
+// scaled by fo, the colour keeping its ratio to the opacity.
+inline void scale_segment_v(F& r, F& g, F& b, F& alpha, F fo) {
+  const F zero = fset(0.0f);
+  const F a = scale_alpha_v(alpha, fo);
+  const F k = sel(zero < alpha, a / alpha, zero);
+  r = r * k, g = g * k, b = b * k, alpha = a;
+}
 
 // [SECTION] Shaded packet loop
 
@@ -174,9 +269,12 @@ inline void lit_preint_v(const F A[4], const F mf[4], const F mb[4], F sf, F sb,
 template <Method Mth, GStore S>
 void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile& tile, float* out, TileStats& stats) {
   Consts k = make_consts(c);
-  k.data = S == GStore::g8 ? static_cast<const void*>(c.shaded8) : static_cast<const void*>(c.shaded16);
+  if constexpr (S == GStore::g8) k.data = c.shaded8;
+  else if constexpr (S == GStore::g16) k.data = c.shaded16;
+  const ShadeConsts sk = make_shade_consts(c);
   const LightV L = make_light_v(c.light);
   const bool constant = c.opts.shading.segments == SegmentLighting::constant;
+  const bool go = c.light.go;
   const F step = fset(c.step), ert = fset(c.ert), thr = fset(c.threshold);
   const F half = fset(0.5f);
   const I size2 = iset(kt.size - 2), vsize = iset(kt.size), ione = iset(1);
@@ -185,23 +283,28 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
     PacketAccum acc;
     I kk = ray.k0;
     M act = from_bits(live);
-    // Samples get their gradient (grad_v) and are lit (light_v) only when a segment they
-    // end is classified: most samples of a frame lie in segments the threshold skips.
-    auto sample_at = [&](F x, F y, F z, LitV& o) { sample_grad_v<S>(k, x, y, z, o); };
+    // Samples get their gradient (grad_v), gradient opacity's factor (go_v) and their
+    // lighting (light_v) only when a segment they end is classified: most samples of a frame
+    // lie in segments the threshold skips.
+    auto sample_at = [&](F x, F y, F z, LitV& o) { sample_grad_v<S>(k, sk, x, y, z, o); };
     auto sample_k = [&](I ki, LitV& o) {
       const F t = ray.t0 + to_f(ki) * step;
       sample_at(ray.ox + t * ray.dx, ray.oy + t * ray.dy, ray.oz + t * ray.dz, o);
     };
+    auto ready = [&](LitV& o) {  // gradient and gradient opacity
+      grad_v<S>(sk, o);
+      if (go) go_v<S>(k, sk, o);
+    };
     auto light = [&](LitV& o) {
-      grad_v<S>(o);
+      ready(o);
       light_v(L, o.g, o.D, o.S);
     };
     // The segment's end lighting: per sample (interpolated; f is lit unless f_done, b is
     // lit here), or from the gradient sum (f has its gradient when f_done).
     auto ends = [&](LitV& f, bool f_done, LitV& b, F& Df, F& Db, F& Sf, F& Sb) {
       if (constant) {
-        if (!f_done) grad_v<S>(f);
-        grad_v<S>(b);
+        if (!f_done) ready(f);
+        ready(b);
         const F g[3] = {f.g[0] + b.g[0], f.g[1] + b.g[1], f.g[2] + b.g[2]};
         light_v(L, g, Df, Sf);
         Db = Df, Sb = Sf;
@@ -210,6 +313,12 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
         light(b);
         Df = f.D, Db = b.D, Sf = f.S, Sb = b.S;
       }
+    };
+    // A self-attenuated segment {r, g, b, a} (a point sample, preint-full's table), with
+    // gradient opacity's extinction scale fo when it is on.
+    auto add_scaled = [&](M m, F r, F g, F b, F a, F fo) {
+      if (go) scale_segment_v(r, g, b, a, fo);
+      acc.add(m, r, g, b, a);
     };
     // Three samples in rotation (previous, current, next), never copied: a sample is a
     // dozen vectors.
@@ -238,8 +347,8 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
           light(cur);
           F e[4];
           table_lerp_v(kt.point, size2, s, e);
-          acc.add(m, e[0] * cur.D + e[3] * cur.S, e[1] * cur.D + e[3] * cur.S, e[2] * cur.D + e[3] * cur.S,
-                    e[3]);
+          add_scaled(m, e[0] * cur.D + e[3] * cur.S, e[1] * cur.D + e[3] * cur.S, e[2] * cur.D + e[3] * cur.S, e[3],
+                     cur.f);
         }
       } else {
         const F smax = vmax(prev.s, s);
@@ -248,6 +357,8 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
           F Df, Db, Sf, Sb;
           ends(prev, prev_done, cur, Df, Db, Sf, Sb);
           prev_done = true;
+          // Gradient opacity: the mean of both ends' factors (exactly 1 when it is off).
+          const F fo = (prev.f + cur.f) * half;
           if constexpr (Mth == Method::preint_full) {
             const FullCell cell = full_cell_v(prev.s, s, size2, vsize);
             F e[4];
@@ -256,11 +367,11 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
               F kb[4];
               full_lerp_v(kt.full_back, cell, vsize, kb);
               const F spec = Sf * (e[3] - kb[3]) + Sb * kb[3];
-              acc.add(m, (e[0] - kb[0]) * Df + kb[0] * Db + spec, (e[1] - kb[1]) * Df + kb[1] * Db + spec,
-                        (e[2] - kb[2]) * Df + kb[2] * Db + spec, e[3]);
+              add_scaled(m, (e[0] - kb[0]) * Df + kb[0] * Db + spec, (e[1] - kb[1]) * Df + kb[1] * Db + spec,
+                         (e[2] - kb[2]) * Df + kb[2] * Db + spec, e[3], fo);
             } else {
               const F D = (Df + Db) * half, Sm = (Sf + Sb) * half;
-              acc.add(m, e[0] * D + e[3] * Sm, e[1] * D + e[3] * Sm, e[2] * D + e[3] * Sm, e[3]);
+              add_scaled(m, e[0] * D + e[3] * Sm, e[1] * D + e[3] * Sm, e[2] * D + e[3] * Sm, e[3], fo);
             }
           } else {
             if (!prev_read) {
@@ -273,9 +384,10 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
             table_lerp_v(kt.moment, size2, s, mc);
             F A[4];
             preint_pair_v(rp, rc, prev.s, s, size2, A);
-            const F alpha = segment_alpha_v<Mth>(A[3]);
+            // Gradient opacity scales A's extinction and colour by fo (kernel_shading.h).
+            const F alpha = segment_alpha_v<Mth>(go ? A[3] * fo : A[3]);
             F o[3];
-            lit_preint_v(A, mp, mc, prev.s, s, alpha, Df, Db, Sf, Sb, nullptr, o);
+            lit_preint_v(A, mp, mc, prev.s, s, alpha, Df, Db, Sf, Sb, go ? &fo : nullptr, o);
             rp = rc, prev_read = true;
             for (int ch = 0; ch < 4; ++ch) mp[ch] = mc[ch];
             acc.add(m, o[0], o[1], o[2], alpha);
@@ -306,7 +418,7 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
             table_lerp_v(kt.color_tau, size2, b.s, ct);
             const F alpha = one_minus_exp_neg_v(ct[3] * tail);
             const F er = ct[0] * alpha, eg = ct[1] * alpha, eb = ct[2] * alpha;
-            acc.add(m, er * b.D + alpha * b.S, eg * b.D + alpha * b.S, eb * b.D + alpha * b.S, alpha);
+            add_scaled(m, er * b.D + alpha * b.S, eg * b.D + alpha * b.S, eb * b.D + alpha * b.S, alpha, b.f);
           }
         } else {
           const M m = tm & (vmax(prev.s, b.s) >= thr);
@@ -318,11 +430,13 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
             table_lerp_v(kt.moment, size2, prev.s, m0);
             table_lerp_v(kt.moment, size2, b.s, m1);
             preint_pair_v(r0, r1, prev.s, b.s, size2, A);
-            const F alpha = segment_alpha_v<Mth>(A[3] * tail);
             F Df, Db, Sf, Sb;
             ends(prev, false, b, Df, Db, Sf, Sb);  // prev's lanes may have stopped before its lighting
+            // frac = tail, times gradient opacity's fo: kernel_shading.h's (A.a frac) fo.
+            const F scale = go ? tail * ((prev.f + b.f) * half) : tail;
+            const F alpha = segment_alpha_v<Mth>(go ? (A[3] * tail) * ((prev.f + b.f) * half) : A[3] * tail);
             F o[3];
-            lit_preint_v(A, m0, m1, prev.s, b.s, alpha, Df, Db, Sf, Sb, &tail, o);
+            lit_preint_v(A, m0, m1, prev.s, b.s, alpha, Df, Db, Sf, Sb, &scale, o);
             acc.add(m, o[0], o[1], o[2], alpha);
           }
         }
@@ -334,7 +448,7 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
 
 template <Method Mth>
 void run_tile_shaded_store(const KernelContext& c, const KernelTables& kt, const Tile& t, float* out, TileStats& st) {
-  if (c.light.go) tile_scalar(c, t, out, st);  // gradient opacity: scalar only
-  else if (c.shaded8) run_tile_shaded<Mth, GStore::g8>(c, kt, t, out, st);
-  else run_tile_shaded<Mth, GStore::g16>(c, kt, t, out, st);
+  if (c.shaded8) run_tile_shaded<Mth, GStore::g8>(c, kt, t, out, st);
+  else if (c.shaded16) run_tile_shaded<Mth, GStore::g16>(c, kt, t, out, st);
+  else run_tile_shaded<Mth, GStore::cell>(c, kt, t, out, st);  // the cell-gradient fallback
 }
