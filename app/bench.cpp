@@ -165,6 +165,17 @@ Volume make_large_fallback() {
   return v;
 }
 
+}  // namespace
+
+LargeRows large_scene_rows(bool shaded) {
+  // d = 0.5 is the unlit target's row (>= 60 fps); shaded runs add the default method and the
+  // Table 1 distances 0.45 and 0.9 (issue 11's shaded rows; each row's unlit twin gives the cost).
+  if (!shaded) return {{Method::standard, Method::preint}, {0.5}};
+  return {{Method::standard, Method::preint, Method::preint_full}, {0.45, 0.5, 0.9}};
+}
+
+namespace {
+
 std::vector<Camera> orbit_cameras(const BenchConfig& c, int views, double radius) {
   std::vector<Camera> cams;
   for (int k = 0; k < views; ++k) {
@@ -269,10 +280,8 @@ SceneSetup setup_large(const BenchConfig& c) {
   s.volume = std::make_shared<PreparedVolume>(std::move(v));
   s.cameras = orbit_cameras(c, views, radius);
   s.info.camera_desc = camera_desc(c, views);
-  s.methods = {Method::standard, Method::preint};
-  // Shaded runs add the default method (issue 11's shaded rows; its unlit twin gives the cost).
-  if (c.shading.on) s.methods.push_back(Method::preint_full);
-  s.steps = {0.5};
+  const LargeRows rows = large_scene_rows(c.shading.on);
+  s.methods = rows.methods, s.steps = rows.steps;
   return s;
 }
 

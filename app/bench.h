@@ -157,6 +157,14 @@ struct BenchResult {
   std::vector<SceneResult> scenes;
 };
 
+// The large scene's table rows: standard and preint at d = 0.5 unlit; shaded, standard, preint
+// and preint-full at d = 0.45, 0.5 and 0.9.
+struct LargeRows {
+  std::vector<Method> methods;
+  std::vector<double> steps;
+};
+LargeRows large_scene_rows(bool shaded);
+
 // Throws Error for unusable input (missing files, an ISA this CPU or build lacks).
 BenchResult run_bench(const BenchConfig& config);
 

@@ -364,10 +364,11 @@ std::string shading_text(const BenchResult& res, const SceneResult& s, bool mark
         << fmt("%.2fx", r->median_ms / *r->unshaded_ms) << "\n";
     }
   } else if (s.name == "large") {
-    for (Method m : {Method::standard, Method::preint})
-      if (const Row* r = find(m, 0.5))
-        o << bullet << "target: large scene shaded >= 40 fps; " << method_name(m) << " d=0.5 measured "
-          << fmt("%.0f", r->fps()) << " fps\n";
+    for (Method m : {Method::standard, Method::preint, Method::preint_full})
+      for (double d : large_scene_rows(true).steps)
+        if (const Row* r = find(m, d))
+          o << bullet << "target: large scene shaded >= 40 fps; " << method_name(m) << " d=" << fmt("%g", d)
+            << " measured " << fmt("%.0f", r->fps()) << " fps\n";
   }
   return o.str();
 }

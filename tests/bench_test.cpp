@@ -361,6 +361,17 @@ TEST(BenchText, ShadedRowsGetTheirOwnTable) {
   EXPECT_EQ(bench::format_text(u).find("shaded"), std::string::npos);
 }
 
+// Issue 11's shaded rows on the large scene: standard, preint and preint-full at the Table 1
+// distances 0.45 and 0.9 (and 0.5, the unlit target's d); unlit, standard and preint at 0.5.
+TEST(BenchRows, LargeSceneShadedRowsCoverTheTable1Distances) {
+  const bench::LargeRows unlit = bench::large_scene_rows(false);
+  EXPECT_EQ(unlit.methods, (std::vector<Method>{Method::standard, Method::preint}));
+  EXPECT_EQ(unlit.steps, (std::vector<double>{0.5}));
+  const bench::LargeRows lit = bench::large_scene_rows(true);
+  EXPECT_EQ(lit.methods, (std::vector<Method>{Method::standard, Method::preint, Method::preint_full}));
+  EXPECT_EQ(lit.steps, (std::vector<double>{0.45, 0.5, 0.9}));
+}
+
 TEST(BenchReport, WritesEveryFileAtTheDocumentedSize) {
   bench::BenchConfig c = tiny_config();
   c.methods = {Method::standard, Method::preint};
