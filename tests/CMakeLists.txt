@@ -1,13 +1,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The tests' image readers (PNG, PFM): only tests read images back, so they are not in tauview_io.
+find_package(PNG REQUIRED)
+add_library(tauview_test_images STATIC image_read.cpp)
+target_include_directories(tauview_test_images PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tauview_test_images PUBLIC tauview_io PRIVATE PNG::PNG tauview_warnings)
+
 # tauview_test(NAME SOURCES... LABELS ... [LIBS ...]): one GoogleTest executable per area.
 # Labels: unit (fast, no files), render (images), threads (run under TSan), gl, e2e, slow;
 # select with ctest -L REGEX.
 function(tauview_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LABELS;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE tauview_io GTest::gtest GTest::gtest_main tauview_warnings ${T_LIBS})
+  target_link_libraries(${name} PRIVATE tauview_io tauview_test_images GTest::gtest GTest::gtest_main tauview_warnings ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     TAUVIEW_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
@@ -34,7 +40,6 @@ tauview_test(render_alloc_test SOURCES render_alloc_test.cpp LABELS render)
 # threshold, random scenes (SIMD vs scalar, convergence to the reference).
 tauview_test(render_known_test SOURCES render_known_test.cpp LABELS render)
 tauview_test(render_lattice_test SOURCES render_lattice_test.cpp LABELS render)
-find_package(PNG REQUIRED)
 tauview_test(image_io_test SOURCES image_io_test.cpp LABELS unit LIBS PNG::PNG)
 tauview_test(cli_progress_test SOURCES cli_progress_test.cpp LABELS unit LIBS tauview_cli)
 

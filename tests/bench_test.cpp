@@ -16,6 +16,7 @@
 
 #include "bench.h"
 #include "error.h"
+#include "image_read.h"
 #include "io/image_io.h"
 #include "json.h"
 #include "report/bench_report.h"

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "image_read.h"
 #include "io/image_io.h"
 #include "io/volume_io.h"
 #include "test_util.h"

@@ -1,3 +1,4 @@
+#include "image_read.h"
 #include "io/image_io.h"
 
 #include <gtest/gtest.h>

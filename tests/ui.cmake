@@ -32,7 +32,7 @@ if(TAUVIEW_BUILD_UI)
     message(STATUS "Xvfb, xdotool, import, xprop or Xlib missing: the viewer's end-to-end test is not run")
   endif()
   add_executable(ui_image_check e2e/ui_image_check.cpp)
-  target_link_libraries(ui_image_check PRIVATE tauview_io tauview_warnings)
+  target_link_libraries(ui_image_check PRIVATE tauview_test_images tauview_warnings)
   if(TARGET X11::X11)
     # Drops a file on the viewer's window through XDND (xdotool cannot).
     add_executable(xdnd_drop e2e/xdnd_drop.cpp)

@@ -1,4 +1,4 @@
-// Writing and reading images: 8-bit RGB(A) PNG through libpng, and float RGB PFM (ours).
+// Writing images: 8-bit RGB(A) PNG through libpng, and float RGB PFM (ours).
 #pragma once
 
 #include <array>
@@ -29,10 +29,6 @@ Image8 to_8bit(const ImageF& img);
 void write_png(const std::string& path, const Image8& img);
 std::vector<uint8_t> encode_png(const Image8& img);
 void write_pfm(const std::string& path, const ImageF& img);
-// Reads any PNG (gray, palette, RGB, with or without alpha, 1 to 16 bits, interlaced or not;
-// every chunk CRC checked) into 8-bit RGB, or RGBA when it has alpha.
-Image8 read_png(const std::string& path);
-Image8 decode_png(const std::vector<uint8_t>& bytes, const std::string& what);
-ImageF read_pfm(const std::string& path);
+// (Reading images back is for tests only: tests/image_read.h.)
 
 }  // namespace tauview

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "image_read.h"
 #include "io/image_io.h"
 
 using tauview::Image8;
