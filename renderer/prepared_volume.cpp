@@ -6,6 +6,9 @@
 #include <cstdlib>
 #include <mutex>
 #include <new>
+#include <system_error>
+#include <thread>
+#include <vector>
 
 #include <sys/mman.h>
 
@@ -125,10 +128,10 @@ void central_gradient(const Volume& v, const std::vector<T>& src, int x, int y, 
   }
 }
 
-// Every voxel's central difference; emit(index, g).
+// Every voxel's central difference in the z slices [z0, z1); emit(index, g).
 template <class T, class Emit>
-void for_each_gradient(const Volume& v, const std::vector<T>& src, Emit emit) {
-  for (int z = 0; z < v.dims[2]; ++z)
+void for_each_gradient(const Volume& v, const std::vector<T>& src, int z0, int z1, Emit emit) {
+  for (int z = z0; z < z1; ++z)
     for (int y = 0; y < v.dims[1]; ++y)
       for (int x = 0; x < v.dims[0]; ++x) {
         double g[3];
@@ -137,16 +140,41 @@ void for_each_gradient(const Volume& v, const std::vector<T>& src, Emit emit) {
       }
 }
 
+// fn(part, z0, z1) over `parts` slabs of z slices side by side, one thread each (the calling
+// thread takes the first): the gradients of a 256^3 volume took 0.9 s on one core, paid by the
+// first shaded frame. Each voxel's arithmetic is unchanged, so the result is the same.
+int gradient_parts(const Volume& v) {
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const bool big = v.voxel_count() >= (size_t(1) << 20);  // below, a thread costs more than it saves
+  return big ? int(std::min({hw, 8u, unsigned(v.dims[2])})) : 1;
+}
+template <class Fn>
+void for_each_slab(const Volume& v, int parts, Fn fn) {
+  const int nz = v.dims[2];
+  auto run = [&](int p) { fn(p, int(int64_t(nz) * p / parts), int(int64_t(nz) * (p + 1) / parts)); };
+  std::vector<std::thread> threads;
+  int started = 1;
+  try {
+    for (; started < parts; ++started) threads.emplace_back(run, started);
+  } catch (const std::system_error&) {  // no more threads: this one takes the rest
+  }
+  for (int p = started; p < parts; ++p) run(p);
+  run(0);
+  for (std::thread& t : threads) t.join();
+}
+
 // The gradients normalised and quantised to `scale` (127 or 32767); emit(index, stored value,
-// qx, qy, qz).
+// qx, qy, qz), from several threads at once (disjoint indices).
 template <class T, class Emit>
 void build_gradients(const Volume& v, const std::vector<T>& src, float scale, Emit emit) {
-  for_each_gradient(v, src, [&](size_t i, const double g[3]) {
-    const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-    int q[3] = {0, 0, 0};
-    if (len > 0)
-      for (int a = 0; a < 3; ++a) q[a] = int(std::lround(g[a] / len * scale));
-    emit(i, src[i], q[0], q[1], q[2]);
+  for_each_slab(v, gradient_parts(v), [&](int, int z0, int z1) {
+    for_each_gradient(v, src, z0, z1, [&](size_t i, const double g[3]) {
+      const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+      int q[3] = {0, 0, 0};
+      if (len > 0)
+        for (int a = 0; a < 3; ++a) q[a] = int(std::lround(g[a] / len * scale));
+      emit(i, src[i], q[0], q[1], q[2]);
+    });
   });
 }
 
@@ -155,10 +183,17 @@ template <class T>
 void build_magnitudes(const Volume& v, const std::vector<T>& src, uint16_t* out, double& max_out) {
   const double unit = std::abs(v.value_scale);
   auto mag = [&](const double g[3]) { return std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * unit; };
-  double top = 0;
-  for_each_gradient(v, src, [&](size_t, const double g[3]) { top = std::max(top, mag(g)); });
+  const int parts = gradient_parts(v);
+  std::vector<double> tops(size_t(parts), 0.0);
+  for_each_slab(v, parts, [&](int p, int z0, int z1) {
+    double& top = tops[size_t(p)];
+    for_each_gradient(v, src, z0, z1, [&](size_t, const double g[3]) { top = std::max(top, mag(g)); });
+  });
+  const double top = *std::max_element(tops.begin(), tops.end());
   const double q = top > 0 ? 65535.0 / top : 0.0;
-  for_each_gradient(v, src, [&](size_t i, const double g[3]) { out[i] = uint16_t(std::lround(mag(g) * q)); });
+  for_each_slab(v, parts, [&](int, int z0, int z1) {
+    for_each_gradient(v, src, z0, z1, [&](size_t i, const double g[3]) { out[i] = uint16_t(std::lround(mag(g) * q)); });
+  });
   max_out = top;
 }
 
