@@ -151,8 +151,8 @@ BakedTables bake(const TransferFunction& tf, const BakeParams& p) {
   if ((p.full_table || p.full_back_table) && n > 1024)
     throw Error("preint-full needs a table size of 256 or 1024 (its 2D table at " + std::to_string(n) +
                 " entries takes " + std::to_string(size_t(n) * n * 16 >> 20) + " MiB)");
-  if (p.full_table) t.full = full_table(T.data(), n);
-  if (p.full_back_table) t.full_back = full_back_table(T.data(), n);
+  if (p.full_table) t.full = full_table(T.data(), n), set_point_diagonal(t.full, t.color_tau, false);
+  if (p.full_back_table) t.full_back = full_back_table(T.data(), n), set_point_diagonal(t.full_back, t.color_tau, true);
   return t;
 }
 

@@ -120,5 +120,13 @@ std::vector<double> summed_integrals(const TransferFunction& tf, const BakeParam
 // MiB); full_back_table about 2.5x that. docs/bench.md has the bench's figures.
 std::vector<Rgba> full_table(const double* T, int n);
 std::vector<Rgba> full_back_table(const double* T, int n);
+// bake() then replaces the diagonal (f == b, a segment of one value) by the TF's own value at
+// the entry, {c, x = tau d} from color_tau: {c (1 - e^-x), 1 - e^-x}, or back-weighted
+// {c q(x), q(x)}, q(x) = (1 - e^-x (1 + x)) / x. The cell to the right, which full_table()
+// puts there, is the TF half an entry up: read bilinearly, every segment shorter than an entry
+// (most of them as d shrinks) took the TF about a third of an entry too high on average, a bias
+// that does not shrink with d (the preint-full error floor on bonsai, docs/lighting.md). With
+// the point diagonal the bilinear read of a short segment is exact for a linear TF.
+void set_point_diagonal(std::vector<Rgba>& table, const std::vector<Rgba>& color_tau, bool back);
 
 }  // namespace tauview

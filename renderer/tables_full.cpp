@@ -261,7 +261,8 @@ std::vector<Rgba> build(const double* T, int n, bool back) {
   if (n < 2) throw Error("preint-full needs at least 2 table entries");
   std::vector<Rgba> table(size_t(n) * size_t(n));
   // The diagonal: a segment of one value, homogeneous over d, with the cell to its right (the
-  // last entry takes the last cell), as the kernel's limit takes the slope there.
+  // last entry takes the last cell): what T alone defines. bake() replaces it by the TF's value
+  // at the entry (set_point_diagonal; tables.h has why).
   for (int f = 0; f < n; ++f) {
     int c = std::min(f, n - 2);
     const double* a = T + size_t(c) * 4;
@@ -284,5 +285,16 @@ std::vector<Rgba> build(const double* T, int n, bool back) {
 
 std::vector<Rgba> full_table(const double* T, int n) { return build(T, n, false); }
 std::vector<Rgba> full_back_table(const double* T, int n) { return build(T, n, true); }
+
+void set_point_diagonal(std::vector<Rgba>& table, const std::vector<Rgba>& color_tau, bool back) {
+  const size_t n = color_tau.size();
+  if (table.size() != n * n) throw Error("preint-full: the 2D table and the point table differ in size");
+  for (size_t i = 0; i < n; ++i) {
+    const Rgba& p = color_tau[i];
+    const double x = p.a, e = std::exp(-x);
+    const double w = back ? back_share(x, e) : -std::expm1(-x);
+    table[i * n + i] = {float(p.r * w), float(p.g * w), float(p.b * w), float(w)};
+  }
+}
 
 }  // namespace tauview

@@ -59,6 +59,34 @@ TEST(SlabColour, EveryMethodMatchesItsClosedForm) {
   }
 }
 
+// [SECTION] Segments shorter than a table entry (preint-full's error floor)
+
+// A ramp along x (60 + 2x, 33 voxels) seen along z: every ray meets one value s, its x
+// interpolated between the voxels' integers, over L = 16, so each segment has s_f = s_b and the
+// ground truth is c (1 - exp(-tau(s) L)) at any d (the `reference`, exact here: tau is constant
+// along each ray). preint-full reads its 2D table's diagonal bilinearly between entries. When the
+// diagonal held the cell to the right (the TF half an entry up), that read took the TF a
+// quarter to a half entry too high, an error that did not shrink with d: 0.0024 (largest
+// channel difference) at every d from 1 to 0.125 here, the floor of about 0.0012 RMSE on bonsai
+// (docs/lighting.md). With the TF's own value at each entry the read is exact for a linear tau;
+// what is left is the TF's curvature within an entry and float rounding: measured at most
+// 3.5e-6 for d = 1 .. 0.125 (standard, whose point table is read the same way: 7e-6).
+// Tolerance 5e-5: 48x below the old error, 7x above what is left.
+TEST(ShortSegments, PreintFullIsExactOnARampSeenAcross) {
+  Volume v = make_ramp_x({33, 9, 17}, 60, 124);
+  auto pv = prepare(v);
+  TransferFunction tf;
+  tf.opacity = {{0, 0.0}, {40, 0.0}, {200, 0.6}, {255, 0.6}};  // 0.075 .. 0.32 over the ramp
+  tf.color = {{0, 1, 0.5, 0.25}, {255, 1, 0.5, 0.25}};
+  const Camera cam = ortho_z(v.bounding_radius());
+  Frame ref = test::render(make_scene(pv, tf, Method::reference, 0.5, std::nullopt), cam, opts(Method::reference, 96, 12));
+  for (Method m : {Method::preint_full, Method::standard})
+    for (double d : {1.0, 0.5, 0.25, 0.125}) {
+      Frame f = test::render(make_scene(pv, tf, m, d, std::nullopt), cam, opts(m, 96, 12));
+      EXPECT_LT(test::compare(f, ref).max, 5e-5) << method_name(m) << " d " << d;
+    }
+}
+
 // [SECTION] Early ray termination
 
 // A ray stops once its translucency T drops below ert; what it leaves out is T times what the

@@ -258,7 +258,9 @@ TEST(FullTable, BakeBuildsItForEverySizeUpTo1024) {
     BakedTables t = bake(spike_tf(), p);
     ASSERT_EQ(t.full.size(), size_t(n) * size_t(n));
     std::vector<double> T = summed_integrals(spike_tf(), p);
-    EXPECT_EQ(max_diff(t.full, full_table(T.data(), n)), 0.0);
+    std::vector<Rgba> want = full_table(T.data(), n);
+    set_point_diagonal(want, t.color_tau, false);
+    EXPECT_EQ(max_diff(t.full, want), 0.0);
     // Entries 341 and 682 of 1024 hold the data values 85 and 170, entries 85 and 170 of 256:
     // the same segment, resolved 4x finer.
     if (n == 1024) {
@@ -309,12 +311,49 @@ TEST(FullTable, LinearTauSegmentIsTheClosedForm) {
   double slope = -std::log(0.1) / 255;
   for (int f = 0; f < 256; f += 5)
     for (int b = 0; b < 256; b += 3) {
-      if (f == b) continue;  // the diagonal takes the cell to its right (the kernel's limit)
+      if (f == b) continue;  // full_table()'s diagonal is the cell to its right (bake() replaces it)
       double alpha = 1 - std::exp(-p.step * slope * (f + b) / 2.0);
       Rgba v = at(full, 256, f, b);
       ASSERT_NEAR(v.a, alpha, 1e-6) << f << " " << b;
       ASSERT_NEAR(v.g, 0.6 * alpha, 1e-6) << f << " " << b;
     }
+}
+
+TEST(FullTable, BakedDiagonalIsTheTfAtTheEntry) {
+  // bake()'s diagonal (a segment of one value s = f) is the closed form of a homogeneous
+  // segment at the TF's own value: alpha = 1 - exp(-d tau(f)), back-weighted q(d tau(f)). The
+  // cell to the right (full_table()'s diagonal) is tau(f + 1/2): up to 0.0049 off here.
+  // A bilinear read of a segment shorter than an entry, (s, s) between entries, then follows
+  // the TF too (exact for a linear tau, up to the curvature of 1 - e^-x: 1e-5 here), where the
+  // cell diagonal read (1 - u^2) tau(f + 1/2) + u^2 tau(f + 3/2), a third of an entry high on
+  // average. Below the threshold's entry the diagonal stays 0, as the point table (skipping exact).
+  TransferFunction tf;
+  tf.opacity = {{0, 0}, {255, 0.9}};
+  tf.color = {{0, 0.2, 0.6, 1}, {255, 0.2, 0.6, 1}};
+  const double slope = -std::log(0.1) / 255;
+  BakeParams p;
+  p.step = 2.0;
+  p.full_table = p.full_back_table = true;
+  p.threshold = 32.5;
+  BakedTables t = bake(tf, p);
+  auto q = [](double x) { return (1 - std::exp(-x) * (1 + x)) / x; };
+  for (int f = 0; f < 256; ++f) {
+    Rgba v = at(t.full, 256, f, f), w = at(t.full_back, 256, f, f);
+    if (f <= 33) {
+      ASSERT_EQ(v.a, 0.0f) << f;
+      ASSERT_EQ(w.a, 0.0f) << f;
+      continue;
+    }
+    double x = p.step * slope * f;
+    ASSERT_NEAR(v.a, 1 - std::exp(-x), 1e-6) << f;
+    ASSERT_NEAR(v.g, 0.6 * (1 - std::exp(-x)), 1e-6) << f;
+    ASSERT_NEAR(w.a, q(x), 1e-6) << f;
+    ASSERT_NEAR(w.r, 0.2 * q(x), 1e-6) << f;
+  }
+  for (float s : {40.25f, 100.5f, 180.75f, 254.5f}) {
+    Rgba v = full_lookup(t.full.data(), 256, s, s);
+    EXPECT_NEAR(v.a, 1 - std::exp(-p.step * slope * s), 1e-5) << s;
+  }
 }
 
 TEST(FullTable, LinearColourSegmentIsTheClosedFormWithinTheCellAverage) {
