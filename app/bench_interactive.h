@@ -49,6 +49,10 @@ struct InteractiveResult {
   std::optional<double> first_refined_ms, full_quality_ms;
   std::optional<bool> final_identical;
   std::optional<double> psnr_median, cancel_ms;
+  // Where the governed frames' display interval goes (medians, ms; text output only): the
+  // render, the 8-bit copy, and everything outside the render as the governor saw it.
+  std::optional<double> render_ms_p50, convert_ms_p50, overhead_ms_p50;
+  std::optional<double> misprediction_ms_p50;  // render minus the governor's prediction
   int frames = 0;       // interactive frames shown
   double step_max = 1;  // the largest sample-distance factor the governor used
   double full_ms = 0;   // one full render of the final view, by the loop's renderer, for scale

@@ -2,6 +2,7 @@
 // the test computes each frame's time and reports it), docs/viewer.md "What adapts".
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -24,9 +25,11 @@ struct FakeRenderer {
   }
 };
 
-// Runs n governed frames; returns their times.
+// Runs n governed frames; returns their times. With overhead_ms, each frame's display interval
+// also has that much outside the render (reported as the loop does), and the times returned are
+// the intervals.
 std::vector<double> run(FrameGovernor& g, const FakeRenderer& r, int n, int w = 875, int h = 756,
-                        std::vector<GovernorChoice>* choices = nullptr) {
+                        std::vector<GovernorChoice>* choices = nullptr, double overhead_ms = 0) {
   std::vector<double> t;
   for (int i = 0; i < n; ++i) {
     const GovernorChoice c = g.next(w, h);
@@ -35,7 +38,8 @@ std::vector<double> run(FrameGovernor& g, const FakeRenderer& r, int n, int w = 
     int sw, sh;
     FrameGovernor::scaled_size(w, h, c.scale, sw, sh);
     g.report(double(sw) * sh, c.step_factor, ms);
-    t.push_back(ms);
+    if (overhead_ms > 0) g.report_overhead(overhead_ms);
+    t.push_back(ms + overhead_ms);
   }
   return t;
 }
@@ -159,4 +163,34 @@ TEST(FrameGovernor, FramesAtTheFloorSettleWhateverTheStepSaves) {
     EXPECT_GT(cs.back().step_factor, 1) << share;
     for (size_t i = 7; i < t.size(); ++i) EXPECT_NEAR(t[i], budget, 0.15 * budget) << "share " << share << " frame " << i;
   }
+}
+
+TEST(FrameGovernor, BudgetsTheDisplayIntervalNotOnlyTheRender) {
+  // 10 ms of every interval lie outside the render (conversion, publishing, scheduling): the
+  // interval, not the render, settles within 15% of the budget in 5 frames, and its median stays
+  // within the budget. (A governor that fits only the render gives it 91% of the budget: 30 ms
+  // renders, 40 ms intervals, 25 fps.)
+  for (const FakeRenderer r : {FakeRenderer{2, 254.0 / (875 * 756)}, FakeRenderer{8, 60.0 / (875 * 756)}}) {
+    FrameGovernor g;
+    g.begin_interaction(875, 756);
+    std::vector<double> t = run(g, r, 12, 875, 756, nullptr, 10);
+    const double budget = g.settings().budget_ms();
+    for (size_t i = 4; i < t.size(); ++i) EXPECT_NEAR(t[i], budget, 0.15 * budget) << "frame " << i;
+    std::sort(t.begin() + 4, t.end());
+    EXPECT_LE(t[4 + (t.size() - 4) / 2], budget);
+    EXPECT_NEAR(g.overhead_ms(), 10, 1e-9);
+  }
+}
+
+TEST(FrameGovernor, OneSlowIntervalDoesNotShrinkTheFrames) {
+  // The overhead is the median of the last frames: one frame descheduled for 200 ms moves
+  // nothing, a lasting change does.
+  FrameGovernor g;
+  for (int i = 0; i < 8; ++i) g.report_overhead(2);
+  g.report_overhead(200);
+  EXPECT_EQ(g.overhead_ms(), 2);
+  for (int i = 0; i < 5; ++i) g.report_overhead(6);
+  EXPECT_EQ(g.overhead_ms(), 6);
+  g.report_overhead(-1), g.report_overhead(NAN);  // ignored
+  EXPECT_EQ(g.overhead_ms(), 6);
 }

@@ -45,7 +45,8 @@ GovernorChoice FrameGovernor::choose(int full_w, int full_h) const {
   const double budget = settings_.budget_ms();
   const double full_px = double(full_w) * double(full_h);
   const double floor = std::clamp(settings_.scale_floor, 0.05, 1.0);
-  const double work = model_.work_for(kAim * budget);
+  // The budget is for the display interval: the render gets what the measured overhead leaves.
+  const double work = model_.work_for(kAim * budget - overhead_ms());
   GovernorChoice c;
   if (work >= full_px) return c;  // full quality fits the budget
   c.scale = std::sqrt(work / full_px);
@@ -79,7 +80,9 @@ GovernorChoice FrameGovernor::next(int full_w, int full_h) {
   if (model_.ready()) {
     int w, h;
     scaled_size(full_w, full_h, current_.scale, w, h);
-    const double predicted = model_.predict(frame_work(double(w) * double(h), current_.step_factor));
+    // The predicted display interval: the render and what the loop adds to it.
+    const double predicted =
+        model_.predict(frame_work(double(w) * double(h), current_.step_factor)) + overhead_ms();
     const double budget = settings_.budget_ms();
     const bool at_top = current_.scale >= 1 && current_.step_factor <= 1;
     const bool at_bottom = current_.step_factor >= settings_.max_step_factor;
@@ -89,6 +92,21 @@ GovernorChoice FrameGovernor::next(int full_w, int full_h) {
       current_ = choose(full_w, full_h);
   }
   return current_;
+}
+
+void FrameGovernor::report_overhead(double ms) {
+  if (!(ms >= 0) || !std::isfinite(ms)) return;
+  overhead_[overhead_n_ % kOverheadFrames] = ms;
+  ++overhead_n_;
+}
+
+double FrameGovernor::overhead_ms() const {
+  const int n = std::min(overhead_n_, kOverheadFrames);
+  if (n == 0) return 0;
+  double v[kOverheadFrames];
+  std::copy(overhead_, overhead_ + n, v);
+  std::nth_element(v, v + n / 2, v + n);
+  return v[n / 2];
 }
 
 void FrameGovernor::report(double pixels, double step_factor, double ms) {

@@ -15,9 +15,12 @@
 //
 // Why hysteresis: a scale chosen from a noisy fit would change every frame, and the image would
 // shimmer. The governor keeps its scale while the predicted time stays inside a dead band
-// ([kLow, kHigh] x budget) and otherwise aims at kAim x budget. The band sits below the budget:
-// what the user sees is the display interval (render plus the loop's own few ms), and its
-// median must meet the target fps.
+// ([kLow, kHigh] x budget) and otherwise aims at kAim x budget. The band sits below the budget
+// so that the median interval meets the target fps despite the noise of the fit.
+//
+// What the user sees is the display interval, not the render: the loop measures what each
+// interval has outside the render (the 8-bit copy, publishing, its own work, being descheduled)
+// and reports it (report_overhead); the governor budgets render + that overhead.
 //
 // Plain code without clocks or threads: the caller measures and reports.
 #pragma once
@@ -83,6 +86,12 @@ class FrameGovernor {
   GovernorChoice next(int full_w, int full_h);
   // A measured render (interactive frames and refinement chunks alike feed the model).
   void report(double pixels, double step_factor, double ms);
+  // A governed frame's display interval outside its render (converting and publishing it, the
+  // loop's own work, the scheduler): the budget is for the interval, so the render gets the
+  // budget less this (the median of the last kOverheadFrames: one descheduled frame must not
+  // shrink the next ones).
+  void report_overhead(double ms);
+  double overhead_ms() const;
   void end_interaction() { interacting_ = false; }
   bool interacting() const { return interacting_; }
   const CostModel& model() const { return model_; }
@@ -94,8 +103,11 @@ class FrameGovernor {
  private:
   GovernorChoice choose(int full_w, int full_h) const;
 
+  static constexpr int kOverheadFrames = 9;
   GovernorSettings settings_;
   CostModel model_;
+  double overhead_[kOverheadFrames] = {};
+  int overhead_n_ = 0;  // reported so far (the ring holds the last kOverheadFrames)
   GovernorChoice current_;
   bool have_last_ = false, interacting_ = false;
 };

@@ -176,6 +176,10 @@ struct RenderLoop::Worker {
   bool interactive_full = false;     // ... rendered at full quality
   double shown_scale = 1;            // the scale of the image on screen
   bool shown_interactive = false;
+  // The display interval's clock: since when the loop has worked without waiting for input (the
+  // last interactive frame's publish, or the end of a wait; -1 after anything else), and the
+  // time it took the current view.
+  double busy_since = -1, start_t = 0;
   Frame scratch;                     // refinement chunks (compact frames), reused
   // The scene at a larger sample distance (governed frames at the scale floor), cached.
   std::shared_ptr<const Scene> coarse_source, coarse;
@@ -204,13 +208,24 @@ struct RenderLoop::Worker {
 
   void interactive(const ViewState& v, uint64_t version, double input_t, uint64_t release_gen);
   // Publishes with the frame's 8-bit copy (the display uploads that).
-  void send(DisplayFrame f, bool final_for_view, uint64_t version) {
+  // Returns the clock time just before publishing.
+  double send(DisplayFrame f, bool final_for_view, uint64_t version) {
     if (f.frame) {
+      const auto t = std::chrono::steady_clock::now();
       std::shared_ptr<Frame8> f8 = pool8.acquire(f.frame->width, f.frame->height);
       to_rgba8(*f.frame, *f8);
       f.frame8 = std::move(f8);
+      f.convert_ms = ms_since(t);
+    }
+    f.start_t_ms = start_t;
+    const double now = loop.now_ms();
+    if (f.pass == Pass::interactive && f.error.empty()) {
+      // What the interval had besides the render (the bench's "frame ms" is the interval).
+      f.overhead_ms = std::max(0.0, now - (busy_since >= 0 ? busy_since : start_t) - f.render_ms);
+      governor.report_overhead(f.overhead_ms);
     }
     loop.publish(std::move(f), final_for_view, version);
+    return now;
   }
   void refine(const ViewState& v, uint64_t version, uint64_t gen, double input_t);
 };
@@ -232,6 +247,7 @@ void RenderLoop::run() {
         }
         if (!has_view_) {
           wake_.wait(lock);
+          w.busy_since = now_ms();
           continue;
         }
         if (interacting_) {
@@ -242,10 +258,12 @@ void RenderLoop::run() {
             continue;
           }
           wake_.wait_for(lock, std::chrono::duration<double, std::milli>(kRestMs - idle));
+          w.busy_since = now_ms();
           continue;
         }
         if (final_version_ != view_version_) break;
         wake_.wait(lock);
+        w.busy_since = now_ms();
       }
       v = view_;
       version = view_version_;
@@ -255,6 +273,7 @@ void RenderLoop::run() {
       interacting = interacting_;
       input_t = last_input_ms_;
     }
+    w.start_t = now_ms();
     if (interacting) {
       w.interactive(v, version, input_t, release_gen);
     } else {
@@ -262,6 +281,7 @@ void RenderLoop::run() {
         w.governor.end_interaction();
         w.governor_interacting = false;
       }
+      w.busy_since = -1;  // a refinement is no part of a display interval of governed frames
       w.refine(v, version, gen, input_t);
     }
   }
@@ -286,6 +306,7 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
   out.step_factor = choice.step_factor;
   out.input_t_ms = input_t;
   out.tag = v.tag;
+  if (governor.model().ready()) out.predicted_ms = governor.model().predict(frame_work(double(w) * h, choice.step_factor));
   try {
     if (!v.scene) throw Error("no scene to render");
     const std::shared_ptr<const Scene> scene = scene_at(v.scene, choice.step_factor);
@@ -302,7 +323,10 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
     const auto t = std::chrono::steady_clock::now();
     out.stats = renderer_for(o).render(*scene, v.camera, o, *frame, &cancel);
     out.render_ms = ms_since(t);
-    if (out.stats.cancelled) return loop.count_cancel();
+    if (out.stats.cancelled) {
+      busy_since = -1;
+      return loop.count_cancel();
+    }
     governor.report(double(w) * h, choice.step_factor, out.render_ms);
     governor_taught = true;
     out.step = scene->tables->step;
@@ -314,7 +338,7 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
   interactive_view = v;
   interactive_full = out.error.empty() && w == fw && h == fh && choice.step_factor <= 1;
   shown_scale = choice.scale, shown_interactive = true;
-  send(std::move(out), false, version);
+  busy_since = send(std::move(out), false, version);
 }
 
 // [SECTION] Progressive refinement

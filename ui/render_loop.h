@@ -77,6 +77,11 @@ struct DisplayFrame {
   double render_ms = 0;        // rendering this image: the frame, or the refinement so far
   double input_t_ms = -1;      // clock time of the newest input it reflects (-1: none)
   double publish_t_ms = 0;     // clock time it was published
+  // Where the display interval goes (interactive frames; the interaction bench reports them):
+  double start_t_ms = 0;       // clock time the loop took the view it shows
+  double convert_ms = 0;       // making the 8-bit copy (to_rgba8)
+  double overhead_ms = 0;      // the interval's part outside the render, as the governor saw it
+  double predicted_ms = -1;    // the render time the governor's model predicted (-1: no model)
   uint64_t cancelled = 0;      // renders cancelled since the previous published frame
   double cancel_ms = -1;       // ... the last one's latency: input to the render stopping
   uint64_t serial = 0;         // counts published frames
