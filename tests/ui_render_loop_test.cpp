@@ -182,6 +182,44 @@ TEST(RefineImage, InterpolatesFromTheFinestCompleteGridAndEndsExact) {
   EXPECT_EQ(std::memcmp(img.pixels().rgba.data(), full.rgba.data(), full.rgba.size() * 4), 0);
 }
 
+TEST(RefineImage, ComposingAndConvertingOverAPoolGiveTheSameBits) {
+  // Odd sizes (a last piece of rows shorter than the others), a partly cast image at every grid
+  // stride, and values outside [0, 1] and NaN for the 8-bit copy.
+  const int w = 71, h = 53;
+  Frame full;
+  full.resize(w, h);
+  for (size_t i = 0; i < full.rgba.size(); ++i) full.rgba[i] = float((i * 2654435761u) % 1000) / 900.0f - 0.05f;
+  full.rgba[17] = NAN;
+  ThreadPool pool(1);
+  for (const int stride : {8, 4, 2, 1}) {
+    RefineImage img;
+    img.reset(w, h, std::make_shared<Frame>());
+    // Every pixel of the grid, plus one band at full resolution.
+    for (const LatticeChunk c : {LatticeChunk{stride, 0, 0}, LatticeChunk{1, 0, 0, 16, 16}}) {
+      Frame compact;
+      compact.resize(c.width(w), c.height(h));
+      for (int j = 0; j < compact.height; ++j)
+        for (int i = 0; i < compact.width; ++i)
+          std::memcpy(&compact.rgba[(size_t(j) * compact.width + i) * 4],
+                      full.pixel(c.x + c.stride * i, c.y + c.stride * (c.row0 + j)), 16);
+      img.add(c, compact);
+    }
+    ASSERT_EQ(img.complete_stride(), stride);
+    Frame one, split;
+    img.compose(one);
+    img.compose(split, &pool);
+    ASSERT_EQ(one.rgba.size(), split.rgba.size());
+    EXPECT_EQ(std::memcmp(one.rgba.data(), split.rgba.data(), one.rgba.size() * sizeof(float)), 0) << stride;
+  }
+  Frame8 a, b;
+  to_rgba8(full, a);
+  to_rgba8(full, b, &pool);
+  EXPECT_TRUE(a.rgba == b.rgba);
+  EXPECT_EQ(b.rgba[17], 0);                        // NaN
+  EXPECT_EQ(b.width, w);
+  EXPECT_EQ(b.height, h);
+}
+
 TEST(RenderLoop, RefinementEndsBitIdenticalToAFullRenderAndNeverGetsWorse) {
   const BuiltScene b = spheres_scene();
   for (Isa isa : {Isa::scalar, Isa::automatic}) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "render.h"
+#include "thread_pool.h"
 
 namespace tauview::ui {
 
@@ -28,17 +29,33 @@ struct Frame8 {
   }
 };
 
-// Each channel clamped to [0, 1] and rounded to the nearest of 0..255 (NaN gives 0).
-inline void to_rgba8(const Frame& f, Frame8& out) {
+// Rows per piece of work when a pool splits an image (each row is independent: bit-identical).
+inline constexpr int kRowsPerPiece = 16;
+
+// Runs fn(y0, y1) over [0, h) in pieces of kRowsPerPiece rows, on the pool's threads (or here).
+template <class Fn>
+void for_row_pieces(int h, ThreadPool* pool, const Fn& fn) {
+  const int pieces = (h + kRowsPerPiece - 1) / kRowsPerPiece;
+  if (!pool || pieces < 2) return fn(0, h);
+  const ThreadPool::Fn f = [&](int i, int) { fn(i * kRowsPerPiece, std::min(h, (i + 1) * kRowsPerPiece)); };
+  pool->run(pieces, 0, f);
+}
+
+// Each channel clamped to [0, 1] and rounded to the nearest of 0..255 (NaN gives 0). With a
+// pool, rows in parallel (the same bytes).
+inline void to_rgba8(const Frame& f, Frame8& out, ThreadPool* pool = nullptr) {
   out.reshape(f.width, f.height);
-  const float* src = f.rgba.data();
-  uint8_t* dst = out.rgba.data();
-  const size_t n = f.rgba.size();
-  for (size_t i = 0; i < n; ++i) {
-    const float v = src[i] * 255.0f + 0.5f;
-    // (a NaN fails both comparisons: 0)
-    dst[i] = v >= 255.0f ? uint8_t(255) : v > 0.0f ? uint8_t(v) : uint8_t(0);
-  }
+  const size_t row = size_t(f.width) * 4;
+  for_row_pieces(f.height, pool, [&](int y0, int y1) {
+    const float* src = f.rgba.data() + size_t(y0) * row;
+    uint8_t* dst = out.rgba.data() + size_t(y0) * row;
+    const size_t n = size_t(y1 - y0) * row;
+    for (size_t i = 0; i < n; ++i) {
+      const float v = src[i] * 255.0f + 0.5f;
+      // (a NaN fails both comparisons: 0)
+      dst[i] = v >= 255.0f ? uint8_t(255) : v > 0.0f ? uint8_t(v) : uint8_t(0);
+    }
+  });
 }
 
 template <class T>

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "error.h"
+#include "frame_pool.h"
 
 namespace tauview::ui {
 
@@ -111,13 +112,17 @@ int RefineImage::complete_stride() const {
   return best;
 }
 
-void RefineImage::compose(Frame& out) const {
+void RefineImage::compose(Frame& out, ThreadPool* pool) const {
   const int g = complete_stride();
   TAUVIEW_CHECK(g > 0);
   out.reshape(w_, h_);
   const float* img = image_->rgba.data();
+  const size_t row_floats = size_t(w_) * 4;
   if (g == 1) {
-    std::memcpy(out.rgba.data(), img, image_->rgba.size() * sizeof(float));
+    for_row_pieces(h_, pool, [&](int y0, int y1) {
+      std::memcpy(out.rgba.data() + size_t(y0) * row_floats, img + size_t(y0) * row_floats,
+                  size_t(y1 - y0) * row_floats * sizeof(float));
+    });
     return;
   }
   // Bilinear between the grid points around each pixel (the last grid column/row repeats at
@@ -131,30 +136,32 @@ void RefineImage::compose(Frame& out) const {
     x1[size_t(x)] = std::min(x0[size_t(x)] + g, last_x);
     fx[size_t(x)] = x1[size_t(x)] > x0[size_t(x)] ? float(x - x0[size_t(x)]) / float(g) : 0.0f;
   }
-  for (int y = 0; y < h_; ++y) {
-    const int y0 = (y / g) * g, y1 = std::min(y0 + g, last_y);
-    const float fy = y1 > y0 ? float(y - y0) / float(g) : 0.0f;
-    const float* r0 = img + size_t(y0) * size_t(w_) * 4;
-    const float* r1 = img + size_t(y1) * size_t(w_) * 4;
-    float* dst = out.rgba.data() + size_t(y) * size_t(w_) * 4;
-    const uint8_t* cast = cast_.data() + size_t(y) * size_t(w_);
-    const float* row = img + size_t(y) * size_t(w_) * 4;
-    for (int x = 0; x < w_; ++x, dst += 4) {
-      if (cast[x]) {
-        std::memcpy(dst, row + size_t(x) * 4, 4 * sizeof(float));
-        continue;
-      }
-      const float* a = r0 + size_t(x0[size_t(x)]) * 4;
-      const float* b = r0 + size_t(x1[size_t(x)]) * 4;
-      const float* c = r1 + size_t(x0[size_t(x)]) * 4;
-      const float* d = r1 + size_t(x1[size_t(x)]) * 4;
-      const float f = fx[size_t(x)];
-      for (int k = 0; k < 4; ++k) {
-        const float top = a[k] + f * (b[k] - a[k]), bottom = c[k] + f * (d[k] - c[k]);
-        dst[k] = top + fy * (bottom - top);
+  for_row_pieces(h_, pool, [&](int ya, int yb) {
+    for (int y = ya; y < yb; ++y) {
+      const int y0 = (y / g) * g, y1 = std::min(y0 + g, last_y);
+      const float fy = y1 > y0 ? float(y - y0) / float(g) : 0.0f;
+      const float* r0 = img + size_t(y0) * size_t(w_) * 4;
+      const float* r1 = img + size_t(y1) * size_t(w_) * 4;
+      float* dst = out.rgba.data() + size_t(y) * size_t(w_) * 4;
+      const uint8_t* cast = cast_.data() + size_t(y) * size_t(w_);
+      const float* row = img + size_t(y) * size_t(w_) * 4;
+      for (int x = 0; x < w_; ++x, dst += 4) {
+        if (cast[x]) {
+          std::memcpy(dst, row + size_t(x) * 4, 4 * sizeof(float));
+          continue;
+        }
+        const float* a = r0 + size_t(x0[size_t(x)]) * 4;
+        const float* b = r0 + size_t(x1[size_t(x)]) * 4;
+        const float* c = r1 + size_t(x0[size_t(x)]) * 4;
+        const float* d = r1 + size_t(x1[size_t(x)]) * 4;
+        const float f = fx[size_t(x)];
+        for (int k = 0; k < 4; ++k) {
+          const float top = a[k] + f * (b[k] - a[k]), bottom = c[k] + f * (d[k] - c[k]);
+          dst[k] = top + fy * (bottom - top);
+        }
       }
     }
-  }
+  });
 }
 
 }  // namespace tauview::ui

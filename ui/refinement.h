@@ -24,6 +24,7 @@
 
 #include "frame_governor.h"
 #include "render.h"
+#include "thread_pool.h"
 
 namespace tauview::ui {
 
@@ -71,8 +72,8 @@ class RefineImage {
   double exact_fraction() const { return w_ && h_ ? double(exact_) / (double(w_) * h_) : 0; }
   size_t exact_pixels() const { return exact_; }
   // The image to show (w x h): cast pixels as rendered, the rest interpolated. Needs
-  // complete_stride() > 0.
-  void compose(Frame& out) const;
+  // complete_stride() > 0. With a pool, rows in parallel (the same bits).
+  void compose(Frame& out, ThreadPool* pool = nullptr) const;
   // Per image row, the work of casting it (in pixels): from the finest complete grid, a pixel
   // counts 1 where the nearest grid ray in its row saw something (alpha > 0), else
   // kEmptyRayWork. Needs complete_stride() > 0.

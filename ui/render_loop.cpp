@@ -165,6 +165,9 @@ struct RenderLoop::Worker {
   int renderer_threads = -1;
   FramePool pool;
   Frame8Pool pool8;
+  // Composing the shown refinement image and the 8-bit copies, split by rows over the cores
+  // (2-4 ms per 875x756 image on one thread; the renderer's workers sleep meanwhile).
+  ThreadPool cpu;
   FrameGovernor governor;
   CostModel lattice_cost;         // base-grid chunks (their rays are spread out: a cost of their own)
   CostModel band_cost;            // full-resolution bands, in RefineImage::row_work() units
@@ -213,7 +216,7 @@ struct RenderLoop::Worker {
     if (f.frame) {
       const auto t = std::chrono::steady_clock::now();
       std::shared_ptr<Frame8> f8 = pool8.acquire(f.frame->width, f.frame->height);
-      to_rgba8(*f.frame, *f8);
+      to_rgba8(*f.frame, *f8, &cpu);
       f.frame8 = std::move(f8);
       f.convert_ms = ms_since(t);
     }
@@ -466,7 +469,7 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       // left would only delay the cancel.
       if (cancel.cancelled()) return loop.count_cancel();
       std::shared_ptr<Frame> shown = pool.acquire(fw, fh);
-      image.compose(*shown);
+      image.compose(*shown, &cpu);
       DisplayFrame f = out;
       f.pass = Pass::refine;
       f.frame = std::move(shown);
