@@ -80,6 +80,20 @@ std::string load_average() {
 
 bool same_step(double a, double b) { return std::abs(a - b) < 1e-9; }
 
+Settings bench_settings() {
+  Settings s;
+  s.camera.orbit.elevation_deg = 20;
+  s.scene.threshold = 32.0;
+  s.engine.ert = 0.004f;
+  s.engine.layout = std::nullopt;
+  return s;
+}
+
+std::vector<Layout> bench_layouts(const Settings& s) {
+  if (s.engine.layout) return {*s.engine.layout};
+  return {Layout::plain, Layout::redundant};
+}
+
 double rmse(const ImageF& a, const ImageF& b) {
   TAUVIEW_CHECK(a.width == b.width && a.height == b.height && a.rgb.size() == b.rgb.size());
   if (a.rgb.empty()) return 0;
@@ -178,18 +192,20 @@ namespace {
 
 std::vector<Camera> orbit_cameras(const BenchConfig& c, int views, double radius) {
   std::vector<Camera> cams;
+  const OrbitParams& o = c.settings.camera.orbit;
   for (int k = 0; k < views; ++k) {
-    OrbitParams p = c.orbit;
-    p.azimuth_deg = c.orbit.azimuth_deg + c.orbit_deg * k / views;
+    OrbitParams p = o;
+    p.azimuth_deg = o.azimuth_deg + c.orbit_deg * k / views;
     cams.push_back(orbit_camera(p, radius));
   }
   return cams;
 }
 
 std::string camera_desc(const BenchConfig& c, int views) {
-  std::string s = c.orbit.ortho ? "orthographic" : "perspective fov " + fmt("%g", c.orbit.fov_deg);
-  s += ", zoom " + fmt("%g", c.orbit.zoom) + ", elevation " + fmt("%g", c.orbit.elevation_deg) + ", azimuth " +
-       fmt("%g", c.orbit.azimuth_deg) + " + k*" + fmt("%g", c.orbit_deg / views) + " (" + std::to_string(views) +
+  const OrbitParams& o = c.settings.camera.orbit;
+  std::string s = o.ortho ? "orthographic" : "perspective fov " + fmt("%g", o.fov_deg);
+  s += ", zoom " + fmt("%g", o.zoom) + ", elevation " + fmt("%g", o.elevation_deg) + ", azimuth " +
+       fmt("%g", o.azimuth_deg) + " + k*" + fmt("%g", c.orbit_deg / views) + " (" + std::to_string(views) +
        " views over " + fmt("%g", c.orbit_deg) + " deg)";
   return s;
 }
@@ -197,10 +213,11 @@ std::string camera_desc(const BenchConfig& c, int views) {
 SceneSetup setup_table1(const BenchConfig& c) {
   SceneSetup s;
   s.info.name = "table1";
+  const Settings& set = c.settings;
   Volume v;
-  if (c.volume) {
-    v = load_volume(*c.volume, c.raw);
-    s.info.volume_desc = *c.volume;
+  if (!set.volume.empty()) {
+    v = load_volume(set.volume, set.raw);
+    s.info.volume_desc = set.volume;
   } else if (auto p = find_shared(c, "data/neghip_64x64x64_uint8.raw"); !p.empty()) {
     RawOptions r;
     r.dims = std::array<int64_t, 3>{64, 64, 64};
@@ -211,16 +228,16 @@ SceneSetup setup_table1(const BenchConfig& c) {
     s.info.volume_desc = "builtin:marschner-lobb";
     s.info.notes.push_back("neghip_64x64x64_uint8.raw not found (../shared/data): using builtin:marschner-lobb");
   }
-  if (c.tf) {
-    s.tf = load_tf(*c.tf);
-    s.info.tf_desc = *c.tf;
-  } else if (c.tf_value) {
-    s.tf = *c.tf_value;
+  if (set.tf_path) {
+    s.tf = load_tf(*set.tf_path);
+    s.info.tf_desc = *set.tf_path;
+  } else if (set.tf) {
+    s.tf = *set.tf;
     s.info.tf_desc = "the session's TF";
-  } else if (c.volume) {
+  } else if (!set.volume.empty()) {
     // table1.json was designed for neghip; another volume gets its own default.
     s.tf = default_tf(v);
-    s.info.tf_desc = "default TF of " + *c.volume;
+    s.info.tf_desc = "default TF of " + set.volume;
   } else if (auto p = find_shared(c, "tf/table1.json"); !p.empty()) {
     s.tf = load_tf(p);
     s.info.tf_desc = p;
@@ -280,7 +297,7 @@ SceneSetup setup_large(const BenchConfig& c) {
   s.volume = std::make_shared<PreparedVolume>(std::move(v));
   s.cameras = orbit_cameras(c, views, radius);
   s.info.camera_desc = camera_desc(c, views);
-  const LargeRows rows = large_scene_rows(c.shading.on);
+  const LargeRows rows = large_scene_rows(c.settings.shading.on);
   s.methods = rows.methods, s.steps = rows.steps;
   return s;
 }
@@ -309,17 +326,16 @@ class Timer {
   Timer(const BenchConfig& c, Renderer& r, const SceneSetup& s, const std::vector<ImageF>& refs)
       : c_(c), r_(r), s_(s), refs_(refs) {}
 
+  // The settings' options (ERT, lighting) with the variant's method, ESS, threads, ISA and layout.
   RenderOptions options(const Variant& v) const {
-    RenderOptions o;
+    RenderOptions o = render_options_for(c_.settings);
     o.method = v.method;
     o.width = s_.info.width, o.height = s_.info.height;
-    o.ert = c_.ert;
     o.ess = v.ess;
     o.threads = v.threads;
     o.isa = v.isa;
     o.layout = v.layout;
     o.reference_step = s_.info.reference_step;  // a `reference` row reproduces the cached ground truth
-    o.shading = c_.shading;
     if (v.unlit) o.shading.on = false;
     return o;
   }
@@ -397,21 +413,26 @@ Isa resolve_isa(Isa requested) {
 }
 
 void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa, SceneSetup& s, SceneResult& out) {
+  const Settings& set = c.settings;
+  const std::vector<Layout> layouts = bench_layouts(set);
   out = s.info;
-  out.threshold = c.threshold, out.ert = c.ert, out.table_size = c.table_size;
+  out.threshold = set.scene.threshold, out.ert = set.engine.ert, out.table_size = set.scene.table_size;
   const PreparedVolume& pv = *s.volume;
   out.plain_bytes = pv.plain_bytes();
-  if (std::find(c.layouts.begin(), c.layouts.end(), Layout::redundant) != c.layouts.end())
+  if (std::find(layouts.begin(), layouts.end(), Layout::redundant) != layouts.end())
     out.redundant_bytes = pv.redundant_bytes();
 
   // Tables per (method, d, table size), baked once. preint-full's 2D table exists for 256 entries only.
   std::map<std::tuple<Method, double, int>, Scene> scenes;
   auto scene_for = [&](Method m, double d, int size = 0) -> const Scene& {
-    if (!size) size = m == Method::preint_full ? 256 : c.table_size;
+    if (!size) size = m == Method::preint_full ? 256 : set.scene.table_size;
     auto key = std::make_tuple(m, d, size);
     auto it = scenes.find(key);
-    if (it == scenes.end())
-      it = scenes.emplace(key, make_scene(s.volume, s.tf, m, d, c.threshold, std::nullopt, size, c.shading.on)).first;
+    if (it == scenes.end()) {
+      Settings q = set;  // the settings' threshold, window and lighting with this row's tables
+      q.scene.method = m, q.scene.step = d, q.scene.table_size = size;
+      it = scenes.emplace(key, make_scene(s.volume, s.tf, q)).first;
+    }
     return it->second;
   };
 
@@ -425,7 +446,7 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
     o.method = Method::reference;
     o.width = out.width, o.height = out.height;
     o.reference_step = out.reference_step;
-    o.shading = c.shading;
+    o.shading = set.shading;
     o.threads = threads;
     Frame f;
     for (int k = 0; k < out.reference_views; ++k) {
@@ -441,9 +462,9 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
   for (Method m : s.methods)
     for (double d : s.steps)
       for (bool ess : {true, false})
-        for (Layout l : c.layouts) {
+        for (Layout l : layouts) {
           Variant v = make_variant(m, d, ess, l, isa, threads, &scene_for(m, d));
-          v.keep_image = ess && l == c.layouts.front();
+          v.keep_image = ess && l == layouts.front();
           vs.push_back(std::move(v));
         }
   const size_t n_table = vs.size();
@@ -453,7 +474,7 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
     const Scene* sc = &scene_for(Method::preint, ratio_step);
     vs.push_back(make_variant(Method::preint, ratio_step, false, Layout::plain, Isa::scalar, 1, sc));
     vs.push_back(make_variant(Method::preint, ratio_step, true, Layout::plain, Isa::scalar, 1, sc));
-    for (Layout l : c.layouts) vs.push_back(make_variant(Method::preint, ratio_step, true, l, isa, 1, sc));
+    for (Layout l : layouts) vs.push_back(make_variant(Method::preint, ratio_step, true, l, isa, 1, sc));
   }
   const size_t n_ratio_end = vs.size();
   if (ratios)
@@ -462,7 +483,7 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
   const size_t n_isa_end = vs.size();
   // A shaded run times the lit rows' unlit twins in the same passes: the cost of lighting.
   std::vector<size_t> unlit_of(n_table, SIZE_MAX);
-  if (c.shading.on)
+  if (set.shading.on)
     for (size_t i = 0; i < n_table; ++i) {
       const Variant& v = vs[i];
       if (!v.ess || (v.method != Method::standard && v.method != Method::preint && v.method != Method::preint_full))
@@ -499,8 +520,8 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
       if (r.method == m && same_step(r.step, d) && r.ess == ess && r.layout == l) return r.median_ms;
     return 0.0;
   };
-  Layout best_layout = c.layouts.front();
-  for (Layout l : c.layouts)
+  Layout best_layout = layouts.front();
+  for (Layout l : layouts)
     if (row_ms(Method::preint, ratio_step, true, l) < row_ms(Method::preint, ratio_step, true, best_layout))
       best_layout = l;
 
@@ -521,19 +542,20 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
 
   if (s.extras) {
     TfChangeCost cost;
-    BakeParams p;
-    p.step = ratio_step;
-    p.threshold = c.threshold;
-    p.window = default_window(pv.volume());
+    // preint's unlit tables at the larger d (the summed, point and colour tables, no 2D table).
+    auto params = [&](int size) {
+      Settings q = set;
+      q.scene.method = Method::preint, q.scene.step = ratio_step, q.scene.table_size = size, q.shading.on = false;
+      return bake_params_for(q, pv.volume());
+    };
+    const BakeParams p = params(256);
     BakedTables t;
     cost.bake_us = median_time_us(101, [&] { t = bake_for(s.tf, p, pv.volume()); });
     EmptySpaceMap e;
     cost.classify_us = median_time_us(101, [&] { e = classify_macrocells(pv, t); });
     // The 2D table alone, from the summed integrals: what a TF edit adds for preint-full.
     auto full_ms = [&](int size, int reps) {
-      BakeParams q = p;
-      q.size = size;
-      std::vector<double> T = summed_integrals(s.tf, q);
+      std::vector<double> T = summed_integrals(s.tf, params(size));
       std::vector<Rgba> full;
       return median_time_us(reps, [&] { full = full_table(T.data(), size); }) / 1e3;
     };
@@ -608,14 +630,14 @@ BenchResult run_bench(const BenchConfig& c) {
     throw Error("--scene: expected table1, large or all, got '" + c.scenes + "'");
   if (c.views < 1 || c.views > 360) throw Error("--views must be between 1 and 360");
   if (c.reps < 1 || c.reps > 1000) throw Error("--reps must be between 1 and 1000");
-  if (c.layouts.empty()) throw Error("--layout: no layout selected");
+  const EngineSettings& e = c.settings.engine;
   BenchResult res;
   res.cpu = cpu_model();
-  res.isa = resolve_isa(c.isa);
+  res.isa = resolve_isa(e.isa);
   res.load_before = load_average();
-  res.shading = c.shading;
-  Renderer renderer(c.threads);
-  res.threads = c.threads > 0 ? std::min(c.threads, renderer.max_threads()) : renderer.max_threads();
+  res.shading = c.settings.shading;
+  Renderer renderer(e.threads);
+  res.threads = e.threads > 0 ? std::min(e.threads, renderer.max_threads()) : renderer.max_threads();
   std::vector<SceneSetup> setups;
   if (c.scenes != "large") setups.push_back(setup_table1(c));
   if (c.scenes != "table1") setups.push_back(setup_large(c));
@@ -623,7 +645,7 @@ BenchResult run_bench(const BenchConfig& c) {
     for (auto& n : s.info.notes) logf(c, n);
     SceneResult r;
     bench_scene(c, renderer, res.threads, res.isa, s, r);
-    if (c.shading.on) r.gradient_bytes = s.volume->shaded_bytes(), r.gradient_ms = s.volume->shaded_build_ms();
+    if (c.settings.shading.on) r.gradient_bytes = s.volume->shaded_bytes(), r.gradient_ms = s.volume->shaded_build_ms();
     res.scenes.push_back(std::move(r));
   }
   res.load_after = load_average();

@@ -17,28 +17,32 @@
 #include "io/volume_io.h"
 #include "json.h"
 #include "render.h"
+#include "settings.h"
 #include "tables.h"
 
 namespace tauview::bench {
 
+// The bench's defaults as a settings preset (settings.h): the one settings model with an orbit
+// at elevation 20 and threshold 32 (the Table 1 scene's), ERT 0.004, 256-entry tables, every
+// core, the best ISA, and no layout (both layouts are timed). The volume is empty: the table1
+// scene's own (neghip, else builtin:marschner-lobb), as is the TF (tf_path and tf unset).
+// The method, d and orientation do not apply: the bench renders every method and d over an orbit.
+Settings bench_settings();
+// The layouts the bench times: the settings' one, else both.
+std::vector<Layout> bench_layouts(const Settings& s);
+
 struct BenchConfig {
+  // What the rows render, from the one settings model (bench_settings() by default): volume,
+  // raw options, TF, orbit (azimuth = the first view), threshold, table size, ERT, threads, ISA,
+  // layout and lighting (shading.on: every row and the reference lit).
+  Settings settings = bench_settings();
+  // What only the bench has: which scenes, the orbit's views and reps, the rows and the sweep.
   std::string scenes = "table1";          // table1 | large | all
-  std::optional<std::string> volume;      // replaces table1's volume (file or builtin:NAME)
-  RawOptions raw;                         // for a raw --volume
-  std::optional<std::string> tf;          // replaces table1's transfer function
-  std::optional<TransferFunction> tf_value;  // a session's TF (when no --tf is given)
-  int table_size = 256;                   // summed/point table entries of every row (preint-full: 256)
   std::vector<int> table_sizes{256, 1024, 4096};  // the table-size section (standard, preint at the larger d)
   std::optional<std::array<int, 2>> size; // replaces the scene's image size
-  OrbitParams orbit{0, 20, 1, 30, false, 0, 0};  // azimuth = first view
   double orbit_deg = 360;
   int views = 16;
-  int threads = 0;                        // 0 = all hardware threads
-  Isa isa = Isa::automatic;
-  std::vector<Layout> layouts{Layout::plain, Layout::redundant};
   int reps = 5;
-  std::optional<double> threshold = 32.0;
-  float ert = 0.004f;
   std::vector<Method> methods{Method::standard, Method::preint, Method::preint_simple, Method::preint_exact,
                               Method::preint_full};
   std::vector<double> steps{0.45, 0.9};
@@ -49,8 +53,6 @@ struct BenchConfig {
   double large_reference_step = 1.0 / 8;   // large scene (its ground truth costs seconds per view)
   std::optional<std::string> shared_dir;  // tried before ../shared and the source tree's
   std::FILE* log = stderr;  // progress lines; nullptr = silent
-  // --shade and the lighting options: every row (and the reference) rendered lit.
-  Shading shading;
 };
 
 struct Row {

@@ -16,21 +16,22 @@ namespace {
 // --scene interactive (app/bench_interactive.h) from the parsed options: --volume (with its raw
 // options, --tf and an explicit --threshold) replaces the four volumes, --size the view.
 int run_interactive(const bench::BenchConfig& b, bool threshold_given, double target_fps, bool json) {
+  const Settings& s = b.settings;
   bench::InteractiveConfig c;
-  if (b.volume) {
+  if (!s.volume.empty()) {
     bench::InteractiveVolume iv;
-    iv.name = std::filesystem::path(*b.volume).filename().string();
-    iv.path = *b.volume, iv.raw = b.raw, iv.tf = b.tf;
-    if (threshold_given) iv.threshold = b.threshold;
+    iv.name = std::filesystem::path(s.volume).filename().string();
+    iv.path = s.volume, iv.raw = s.raw, iv.tf = s.tf_path;
+    if (threshold_given) iv.threshold = s.scene.threshold;
     c.volumes.push_back(iv);
   }
   if (b.size) c.size = *b.size;
-  c.threads = b.threads, c.isa = b.isa, c.log = b.log, c.target_fps = target_fps;
-  if (b.layouts.size() == 1) c.layout = b.layouts[0];
+  c.threads = s.engine.threads, c.isa = s.engine.isa, c.log = b.log, c.target_fps = target_fps;
+  c.layout = s.engine.layout;
   bench::BenchResult info;
   info.cpu = bench::cpu_model();
-  info.threads = b.threads > 0 ? b.threads : Renderer().max_threads();
-  info.isa = b.isa == Isa::automatic ? best_isa() : b.isa;
+  info.threads = s.engine.threads > 0 ? s.engine.threads : Renderer().max_threads();
+  info.isa = s.engine.isa == Isa::automatic ? best_isa() : s.engine.isa;
   const std::vector<bench::InteractiveResult> r = bench::run_interactive_bench(c);
   if (json) {
     Json j = bench::to_json(info);
@@ -49,10 +50,10 @@ int cmd_bench(const std::vector<std::string>& argv) {
   bench::BenchConfig c;
   bool json = false;
   std::optional<std::string> report;
-  // The options shared with render read into the one settings model (settings.h); the bench's
-  // own defaults differ (elevation 20, threshold 32) and it renders every method and d.
-  Settings set;
-  set.camera.orbit = c.orbit;
+  // Every option that render also has reads into the one settings model (settings.h), from the
+  // bench's preset (bench::bench_settings(): elevation 20, threshold 32, both layouts); the
+  // bench renders every method and d, so --method and --step are not among them.
+  Settings& set = c.settings;
   bool interactive = false, threshold_given = false;
   double target_fps = 30;
   p.option("--scene", "S", "table1 (default) | large | all | interactive (the viewer's render loop, docs/viewer.md)",
@@ -69,9 +70,9 @@ int cmd_bench(const std::vector<std::string>& argv) {
              if (target_fps != 15 && target_fps != 30 && target_fps != 60) throw Error("--target-fps must be 15, 30 or 60");
            });
   p.option("--volume", "VOLUME", "volume of the table1 scene (default ../shared/data/neghip_64x64x64_uint8.raw)",
-           [&](const std::string& v) { c.volume = v; });
+           [&](const std::string& v) { set.volume = v; });
   p.option("--tf", "FILE", "transfer function of the table1 scene (default ../shared/tf/table1.json)",
-           [&](const std::string& v) { c.tf = v; });
+           [&](const std::string& v) { set.tf_path = v, set.tf.reset(); });
   p.option("--size", "WxH", "image size W or WxH (default 256; large scene 512)",
            [&](const std::string& v) { c.size = cli::to_size(v, "size"); });
   p.option("--views", "N", "views in the orbit (default 16)", [&](const std::string& v) {
@@ -88,11 +89,11 @@ int cmd_bench(const std::vector<std::string>& argv) {
   });
   p.option("--threshold", "T", "skip segments with s_max below this data value (default 32, 0 = off)",
            [&](const std::string& v) {
-             c.threshold = cli::read_threshold(v);
+             set.scene.threshold = cli::read_threshold(v);
              threshold_given = true;
            });
   p.option("--ert", "E", "early ray termination translucency (default 0.004)",
-           [&](const std::string& v) { c.ert = cli::read_ert(v); });
+           [&](const std::string& v) { set.engine.ert = cli::read_ert(v); });
   p.option("--reference-step", "S", "ground-truth sub-step in grid units (default 0.0625; large scene 0.125)",
            [&](const std::string& v) {
              c.reference_step = cli::to_double(v, "reference-step");
@@ -101,7 +102,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
              c.large_reference_step = c.reference_step;
            });
   p.option("--table-size", "N", "summed and point table entries of every row: 256 (default) | 1024 | 4096",
-           [&](const std::string& v) { c.table_size = cli::read_table_size(v); });
+           [&](const std::string& v) { set.scene.table_size = cli::read_table_size(v); });
   p.flag("--json", "print one JSON object on stdout instead of the tables", [&] { json = true; });
   p.option("--report", "DIR", "write table1.md, figure4.png, error maps, tradeoff.png/.csv to DIR",
            [&](const std::string& v) { report = v; });
@@ -111,27 +112,25 @@ int cmd_bench(const std::vector<std::string>& argv) {
   cli::add_camera_options(p, set);
   cli::add_shading_options(p, set);
   p.option("--threads", "N", "render threads (default: all cores)",
-           [&](const std::string& v) { c.threads = cli::read_threads(v); });
+           [&](const std::string& v) { set.engine.threads = cli::read_threads(v); });
   p.option("--isa", "ISA", "scalar | sse4 | avx2 | avx512 | auto (default auto = best available)",
-           [&](const std::string& v) { c.isa = parse_isa(v); });
+           [&](const std::string& v) { set.engine.isa = parse_isa(v); });
   p.option("--layout", "L", "voxel layout: plain | redundant | both (default both)", [&](const std::string& v) {
-    if (v == "both") c.layouts = {Layout::plain, Layout::redundant};
-    else c.layouts = {parse_layout(v)};
+    if (v == "both") set.engine.layout.reset();
+    else set.engine.layout = parse_layout(v);
   });
   // --session FILE: its volume, read options, TF, threshold, ERT, zoom, fov, projection and table
   // size become the table1 scene's (explicit options still win); its method, d and orientation
   // do not apply (the bench renders every method and d over an orbit).
   p.on_session([&](const Settings& s) {
-    c.volume = s.volume, c.tf_value = s.tf, c.ert = s.engine.ert, c.table_size = s.scene.table_size;
-    if (s.tf_path) c.tf = s.tf_path;
-    if (s.scene.threshold) c.threshold = s.scene.threshold;  // a session without one keeps the bench's 32
+    set.volume = s.volume, set.tf = s.tf, set.tf_path = s.tf_path;
+    set.engine.ert = s.engine.ert, set.scene.table_size = s.scene.table_size;
+    if (s.scene.threshold) set.scene.threshold = s.scene.threshold;  // a session without one keeps the bench's 32
   });
   if (!p.parse(argv)) return 0;
   if (!p.positional.empty())
     throw Error("bench takes no positional arguments (use --volume), got '" + p.positional[0] + "'");
-  c.raw = set.raw, c.shading = set.shading;
-  c.orbit = set.camera.orbit;  // azimuth = the first view
-  if (interactive) return run_interactive(c, threshold_given && c.threshold, target_fps, json);
+  if (interactive) return run_interactive(c, threshold_given && set.scene.threshold, target_fps, json);
   if (report) {
     std::error_code ec;
     std::filesystem::create_directories(*report, ec);

@@ -40,6 +40,10 @@ struct DataWindow {
 // Default window: [0, 255] for 8-bit storage of uint8 data, else the value range.
 DataWindow default_window(const Volume& v);
 
+// What bake() builds. Application code gets these only from bake_params() (render.h), which
+// the settings model's bake_params_for() (app/settings/settings.h) calls, so the method ->
+// tables and shading -> moment-table rules live in one place; tests set fields by hand to probe
+// one table at a time.
 struct BakeParams {
   int size = 256;                    // 256, 1024 or 4096 (preint-full's 2D tables: 256 or 1024)
   double step = 1.0;                 // sample distance d in world units

@@ -38,7 +38,7 @@ std::string out_dir(const std::string& name) {
 
 bench::BenchConfig tiny_config() {
   bench::BenchConfig c;
-  c.volume = "builtin:marschner-lobb";
+  c.settings.volume = "builtin:marschner-lobb";
   c.size = std::array<int, 2>{32, 32};
   c.views = 2;
   c.reps = 1;
@@ -212,7 +212,7 @@ TEST(BenchMetrics, ReferenceAgainstItselfIsExact) {
   bench::BenchConfig c = tiny_config();
   c.methods = {Method::reference};
   c.steps = {0.5};
-  c.layouts = {Layout::plain};
+  c.settings.engine.layout = Layout::plain;
   bench::BenchResult r = bench::run_bench(c);
   const auto& rows = r.scenes.at(0).rows;
   ASSERT_EQ(rows.size(), 2u);
@@ -250,16 +250,17 @@ TEST(BenchNominal, OrthoBoxMatchesAnalyticPathLength) {
     f.write(data.data(), std::streamsize(data.size()));
   }
   bench::BenchConfig c = tiny_config();
-  c.volume = raw;
-  c.raw.dims = std::array<int64_t, 3>{17, 9, 5};
+  c.settings.volume = raw;
+  c.settings.raw.dims = std::array<int64_t, 3>{17, 9, 5};
   c.size = std::array<int, 2>{64, 64};
   c.views = 1;
-  c.orbit.elevation_deg = 0, c.orbit.azimuth_deg = 0, c.orbit.ortho = true;
+  OrbitParams& orbit = c.settings.camera.orbit;
+  orbit.elevation_deg = 0, orbit.azimuth_deg = 0, orbit.ortho = true;
   const double radius = 0.5 * std::sqrt(16.0 * 16 + 8 * 8 + 4 * 4);
-  c.orbit.zoom = 2 * radius / (0.5 * 64);  // view height 32 world units over 64 pixels
+  orbit.zoom = 2 * radius / (0.5 * 64);  // view height 32 world units over 64 pixels
   c.methods = {Method::preint};
   c.steps = {0.5, 0.3};
-  c.layouts = {Layout::plain};
+  c.settings.engine.layout = Layout::plain;
   bench::BenchResult r = bench::run_bench(c);
   ASSERT_EQ(r.scenes.size(), 1u);
   ASSERT_EQ(r.scenes[0].rows.size(), 4u);  // 2 d x ESS on/off
@@ -300,8 +301,8 @@ TEST(BenchRows, EssAndLayoutDoNotChangeTheImage) {
 TEST(BenchText, ShadedRowsGetTheirOwnTable) {
   bench::BenchConfig c = tiny_config();
   c.methods = {Method::standard, Method::preint, Method::preint_exact, Method::preint_full};
-  c.layouts = {Layout::plain};
-  c.shading.on = true;
+  c.settings.engine.layout = Layout::plain;
+  c.settings.shading.on = true;
   bench::BenchResult r = bench::run_bench(c);
   const auto& rows = r.scenes.at(0).rows;
   ASSERT_EQ(rows.size(), 16u);  // 4 methods x 2 d x ESS on/off
@@ -355,7 +356,7 @@ TEST(BenchText, ShadedRowsGetTheirOwnTable) {
     }
   }
   // Unlit: no twin, no shaded section.
-  c.shading.on = false;
+  c.settings.shading.on = false;
   c.methods = {Method::preint_full};
   bench::BenchResult u = bench::run_bench(c);
   for (auto& row : u.scenes.at(0).rows) EXPECT_FALSE(row.unshaded_ms);
@@ -462,14 +463,14 @@ TEST(BenchTableSizes, FinerTablesResolveANarrowSixteenBitSpike) {
     "opacity": [[0, 0.0], [30000, 0.0], [30080, 0.9], [30160, 0.0], [65535, 0.0]],
     "color": [[0, 1.0, 0.8, 0.2], [65535, 0.2, 0.8, 1.0]]})";
   bench::BenchConfig c = tiny_config();
-  c.volume = raw;
-  c.raw.dims = std::array<int64_t, 3>{n, n, n};
-  c.raw.type = SampleType::u16;
-  c.tf = tf;
-  c.threshold = std::nullopt;
+  c.settings.volume = raw;
+  c.settings.raw.dims = std::array<int64_t, 3>{n, n, n};
+  c.settings.raw.type = SampleType::u16;
+  c.settings.tf_path = tf;
+  c.settings.scene.threshold = std::nullopt;
   c.methods = {Method::preint};
   c.extras = true;
-  c.layouts = {Layout::plain};
+  c.settings.engine.layout = Layout::plain;
   bench::BenchResult r = bench::run_bench(c);
   ASSERT_EQ(r.scenes.size(), 1u);
   const auto& ts = r.scenes[0].table_sizes;

@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "bench.h"
 #include "cli.h"
 #include "json.h"
 #include "session.h"
@@ -196,6 +197,26 @@ TEST(Settings, ExplicitOptionsWinOverTheSessionAndAnglesDropItsOrientation) {
     EXPECT_EQ(s.tf_path, std::optional<std::string>("x.json"));
     EXPECT_FALSE(s.tf.has_value());
   }
+}
+
+// The bench's defaults are a preset of the one model, not a struct of their own: the defaults
+// but for elevation 20 and threshold 32 (docs/bench.md), both layouts when none is set; the
+// preset has both forms, like any settings.
+TEST(Settings, BenchPresetIsTheDefaultsButElevationAndThreshold) {
+  const Settings b = bench::bench_settings();
+  Settings expect;
+  expect.camera.orbit.elevation_deg = 20;
+  expect.scene.threshold = 32.0;
+  EXPECT_TRUE(b == expect) << settings_to_json(b).dump();
+  EXPECT_TRUE(bench::BenchConfig{}.settings == b);
+  Settings named = b;  // a session and the CLI name a volume
+  named.volume = "builtin:ramp";
+  EXPECT_TRUE(through_json(named) == named) << settings_to_json(named).dump();
+  EXPECT_TRUE(through_args(named) == named);
+  EXPECT_EQ(bench::bench_layouts(b), (std::vector<Layout>{Layout::plain, Layout::redundant}));
+  Settings one = b;
+  one.engine.layout = Layout::redundant;
+  EXPECT_EQ(bench::bench_layouts(one), std::vector<Layout>{Layout::redundant});
 }
 
 TEST(Settings, RenderOptionsAndBakeParamsFollowTheSettings) {
