@@ -227,7 +227,7 @@ Frame full_render(Renderer& r, const ViewState& v) {
 // and after it the refinement to the final image.
 void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<DisplayFrame>& frames,
              const std::vector<ViewState>& views, double begin, double release, InteractiveResult& out) {
-  std::vector<double> times, scales, latencies, render, convert, overhead, mispredict;
+  std::vector<double> times, scales, latencies, render, convert, overhead, mispredict, step_ratio;
   std::vector<const DisplayFrame*> shown;
   double last = -1;
   for (const DisplayFrame& f : frames) {
@@ -236,6 +236,7 @@ void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<D
     last = f.publish_t_ms;
     render.push_back(f.render_ms), convert.push_back(f.convert_ms), overhead.push_back(f.overhead_ms);
     if (f.predicted_ms >= 0) mispredict.push_back(f.render_ms - f.predicted_ms);
+    if (f.predicted_ms > 0 && f.step_factor > 1) step_ratio.push_back(f.render_ms / f.predicted_ms);
     scales.push_back(f.scale);
     out.step_max = std::max(out.step_max, f.step_factor);
     if (f.input_t_ms >= 0) latencies.push_back(f.publish_t_ms - f.input_t_ms);
@@ -251,6 +252,8 @@ void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<D
     out.overhead_ms_p50 = percentile(overhead, 50);
   }
   if (!mispredict.empty()) out.misprediction_ms_p50 = percentile(mispredict, 50);
+  out.step_frames = int(step_ratio.size());
+  if (!step_ratio.empty()) out.step_ratio_p50 = percentile(step_ratio, 50);
   if (!scales.empty()) out.scale_min = *std::min_element(scales.begin(), scales.end()), out.scale_median = percentile(scales, 50);
   if (!latencies.empty()) out.latency_ms_p50 = percentile(latencies, 50), out.latency_ms_p95 = percentile(latencies, 95);
   const DisplayFrame* final_frame = nullptr;
@@ -467,12 +470,13 @@ std::string format_interactive_text(const std::vector<InteractiveResult>& rs) {
       << f(r.cancel_ms) << " | " << f(r.full_ms) << " | " << f(r.step_max, "%.2f") << " |\n";
   }
   o << "\nwhere the governed frames' display interval goes (medians, ms)\n";
-  o << "| volume | TF | scenario | interval | render | outside the render | of it the 8-bit copy | render minus predicted |\n";
-  o << "|---|---|---|---|---|---|---|---|\n";
+  o << "| volume | TF | scenario | interval | render | outside the render | of it the 8-bit copy | render minus predicted | "
+       "frames at a larger step: n, render / predicted |\n";
+  o << "|---|---|---|---|---|---|---|---|---|\n";
   for (const InteractiveResult& r : rs)
     o << "| " << r.volume << " | " << r.tf << " | " << r.scenario << " | " << f(r.frame_ms_p50) << " | "
       << f(r.render_ms_p50) << " | " << f(r.overhead_ms_p50) << " | " << f(r.convert_ms_p50) << " | "
-      << f(r.misprediction_ms_p50) << " |\n";
+      << f(r.misprediction_ms_p50) << " | " << r.step_frames << ", " << f(r.step_ratio_p50, "%.2f") << " |\n";
   o << "size " << (rs.empty() ? 0 : rs[0].size[0]) << "x" << (rs.empty() ? 0 : rs[0].size[1])
     << "; fps and frame times are display intervals of the governed frames during the interaction\n";
   return o.str();

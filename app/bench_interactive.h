@@ -53,6 +53,10 @@ struct InteractiveResult {
   // render, the 8-bit copy, and everything outside the render as the governor saw it.
   std::optional<double> render_ms_p50, convert_ms_p50, overhead_ms_p50;
   std::optional<double> misprediction_ms_p50;  // render minus the governor's prediction
+  // Frames at a larger sample distance (the floor): how many, and their render / prediction
+  // (median): whether the model's step-free share fits this volume.
+  int step_frames = 0;
+  std::optional<double> step_ratio_p50;
   int frames = 0;       // interactive frames shown
   double step_max = 1;  // the largest sample-distance factor the governor used
   double full_ms = 0;   // one full render of the final view, by the loop's renderer, for scale

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cstring>
 #include <mutex>
 #include <thread>
@@ -76,6 +78,46 @@ size_t exact_pixels(const Frame& got, const Frame& ref) {
     n += std::memcmp(&got.rgba[p * 4], &ref.rgba[p * 4], 4 * sizeof(float)) == 0;
   return n;
 }
+
+// A renderer that does not render: every pixel (0.25, 0.5, 0.75, 1), the frame sized as
+// Renderer::render sizes it (a lattice chunk's compact frame). With `block` set, the next call
+// stays in flight until its token is cancelled (20 s at most: the test then fails), so a test
+// can act on a frame in flight without depending on timing.
+struct BlockingFake {
+  std::mutex m;
+  std::condition_variable cv;
+  bool block = false, blocked = false, saw_cancel = false;
+  const CancelToken* token = nullptr;  // the blocked call's (valid while blocked)
+  RenderStats render(const Scene&, const Camera&, const RenderOptions& o, Frame& out, const CancelToken* cancel) {
+    RenderStats st;
+    std::unique_lock<std::mutex> lock(m);
+    if (block) {
+      block = false, blocked = true, token = cancel;
+      cv.notify_all();
+      lock.unlock();
+      for (int i = 0; i < 20000 && !(cancel && cancel->cancelled()); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      lock.lock();
+      blocked = false, token = nullptr;
+      saw_cancel = st.cancelled = cancel && cancel->cancelled();
+      cv.notify_all();
+      if (st.cancelled) return st;
+    }
+    const LatticeChunk c{o.lattice_stride, o.lattice_x, o.lattice_y, o.lattice_row0, o.lattice_rows};
+    out.resize(c.width(o.width), c.height(o.height));
+    for (size_t i = 0; i < out.rgba.size(); ++i) out.rgba[i] = float(i % 4 + 1) / 4.0f;
+    return st;
+  }
+  bool wait_blocked(bool want) {
+    std::unique_lock<std::mutex> lock(m);
+    return cv.wait_for(lock, std::chrono::seconds(20), [&] { return blocked == want; });
+  }
+  // Whether the blocked call's token is cancelled now (false when no call is blocked).
+  bool blocked_and_cancelled() {
+    std::lock_guard<std::mutex> lock(m);  // the call cannot return while this is held
+    return blocked && token && token->cancelled();
+  }
+};
 
 }  // namespace
 
@@ -389,4 +431,39 @@ TEST(FramePool, ReusesAFrameOnceItsLastReaderDropsIt) {
   // A frame released on another thread comes back too.
   std::thread([f = std::move(c)]() mutable { f.reset(); }).join();
   EXPECT_EQ(pool.free_count(), 1u);
+}
+
+TEST(RenderLoop, AReleaseCancelsTheGovernedFrameInFlightAndAMoveDoesNot) {
+  BlockingFake fake;
+  fake.block = true;
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); },
+                  [&](const Scene& s, const Camera& c, const RenderOptions& o, Frame& f, const CancelToken* t) {
+                    return fake.render(s, c, o, f, t);
+                  });
+  rec.loop = &loop;
+  const BuiltScene b = spheres_scene();
+  ViewState a = view_of(b, 120, 96, 0);
+  a.tag = 1;
+  // No cost model yet: the governed frame is at half scale, so a release may cancel it.
+  loop.interact(InputPhase::start, a);
+  ASSERT_TRUE(fake.wait_blocked(true)) << "no governed frame went in flight";
+  ViewState moved = view_of(b, 120, 96, 10);
+  moved.tag = 2;
+  loop.interact(InputPhase::move, moved);
+  EXPECT_FALSE(fake.blocked_and_cancelled()) << "a move cancelled the governed frame in flight";
+  EXPECT_TRUE(fake.wait_blocked(true));
+  loop.interact(InputPhase::end, moved);
+  ASSERT_TRUE(fake.wait_blocked(false));
+  EXPECT_TRUE(fake.saw_cancel) << "the release did not cancel the governed frame in flight";
+  ASSERT_TRUE(loop.wait_final(20));
+  EXPECT_EQ(loop.cancelled_count(), 1u);
+  const std::vector<DisplayFrame> frames = rec.take();
+  ASSERT_FALSE(frames.empty());
+  for (const DisplayFrame& f : frames) EXPECT_NE(f.pass, Pass::interactive) << "the cancelled frame was shown";
+  EXPECT_EQ(frames.front().cancelled, 1u);
+  EXPECT_EQ(frames.back().pass, Pass::final);
+  EXPECT_EQ(frames.back().tag, 2u);
+  EXPECT_EQ(frames.back().frame->width, 120);
+  EXPECT_EQ(frames.back().frame->rgba[2], 0.75f);
 }

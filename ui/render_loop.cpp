@@ -56,8 +56,8 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 
 // [SECTION] Public calls
 
-RenderLoop::RenderLoop(std::function<void()> on_publish)
-    : on_publish_(std::move(on_publish)), thread_([this] { run(); }) {}
+RenderLoop::RenderLoop(std::function<void()> on_publish, RenderFn render)
+    : on_publish_(std::move(on_publish)), render_fn_(std::move(render)), thread_([this] { run(); }) {}
 
 RenderLoop::~RenderLoop() {
   {
@@ -188,12 +188,13 @@ struct RenderLoop::Worker {
   std::shared_ptr<const Scene> coarse_source, coarse;
   double coarse_factor = 0;
 
-  Renderer& renderer_for(const RenderOptions& o) {
+  RenderStats render(const Scene& s, const Camera& c, const RenderOptions& o, Frame& out, const CancelToken* cancel) {
+    if (loop.render_fn_) return loop.render_fn_(s, c, o, out, cancel);
     if (!renderer || renderer_threads != o.threads) {
       renderer = std::make_unique<Renderer>(o.threads);
       renderer_threads = o.threads;
     }
-    return *renderer;
+    return renderer->render(s, c, o, out, cancel);
   }
 
   std::shared_ptr<const Scene> scene_at(const std::shared_ptr<const Scene>& s, double factor) {
@@ -324,7 +325,7 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
     const bool full = w == fw && h == fh && choice.step_factor <= 1;
     const CancelToken cancel = full ? CancelToken{&loop.stop_gen_, 0} : CancelToken{&loop.release_gen_, release_gen};
     const auto t = std::chrono::steady_clock::now();
-    out.stats = renderer_for(o).render(*scene, v.camera, o, *frame, &cancel);
+    out.stats = render(*scene, v.camera, o, *frame, &cancel);
     out.render_ms = ms_since(t);
     if (out.stats.cancelled) {
       busy_since = -1;
@@ -376,12 +377,11 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
     const auto t_start = std::chrono::steady_clock::now();
     RenderOptions o = v.options;
     o.width = fw, o.height = fh;
-    Renderer& r = renderer_for(o);
     if (plan.size() == 1 && plan[0].stride == 1 && plan[0].row0 == 0 && plan[0].rows == 0) {
       // One render of the whole image, straight into the frame to publish.
       o.lattice_stride = 1, o.lattice_x = o.lattice_y = 0, o.lattice_row0 = o.lattice_rows = 0;
       std::shared_ptr<Frame> frame = pool.acquire(fw, fh);
-      out.stats = r.render(scene, v.camera, o, *frame, &cancel);
+      out.stats = render(scene, v.camera, o, *frame, &cancel);
       const double ms = ms_since(t_start);
       if (out.stats.cancelled) return loop.count_cancel();
       if (!governor_taught) governor.report(double(fw) * fh, 1, ms);
@@ -405,7 +405,7 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       o.lattice_stride = c.stride, o.lattice_x = c.x, o.lattice_y = c.y;
       o.lattice_row0 = c.row0, o.lattice_rows = c.rows;
       const auto t = std::chrono::steady_clock::now();
-      out.stats = r.render(scene, v.camera, o, scratch, &cancel);
+      out.stats = render(scene, v.camera, o, scratch, &cancel);
       const double ms = ms_since(t);
       if (out.stats.cancelled) return loop.count_cancel();
       const double px = double(scratch.width) * scratch.height;

@@ -90,11 +90,16 @@ struct DisplayFrame {
   std::string error;           // set (and the last frame kept) when a render failed
 };
 
+// What the loop renders with: Renderer::render's signature. Tests give a fake (a blocking one
+// makes a frame in flight deterministic); empty: the loop's own Renderer.
+using RenderFn = std::function<RenderStats(const Scene&, const Camera&, const RenderOptions&, Frame&,
+                                           const CancelToken*)>;
+
 class RenderLoop {
  public:
   // on_publish runs on the loop's thread after each published frame (the viewer wakes its
-  // event loop with it).
-  explicit RenderLoop(std::function<void()> on_publish = {});
+  // event loop with it). render: see RenderFn.
+  explicit RenderLoop(std::function<void()> on_publish = {}, RenderFn render = {});
   ~RenderLoop();
   RenderLoop(const RenderLoop&) = delete;
   RenderLoop& operator=(const RenderLoop&) = delete;
@@ -127,6 +132,7 @@ class RenderLoop {
   void count_cancel();
 
   std::function<void()> on_publish_;
+  RenderFn render_fn_;
   const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::atomic<uint64_t> refine_gen_{0};  // bumped by input: cancels refinement
   // Bumped by a release, set_view and shutdown: cancels a governed frame in flight (one at
