@@ -327,10 +327,14 @@ TransferFunction dragged(const TransferFunction& tf, double u) {
   return t;
 }
 
-void begin_scenario(RenderLoop& loop, Recorder& rec, const ViewState& v) {
+// Shows v and waits for its final image; returns the time from set_view to that image and the
+// images shown.
+std::pair<double, int> begin_scenario(RenderLoop& loop, Recorder& rec, const ViewState& v) {
+  const double t0 = loop.now_ms();
   loop.set_view(v);
   loop.wait_final(120);
-  rec.take();
+  const std::vector<DisplayFrame> frames = rec.take();
+  return {frames.empty() ? -1.0 : frames.back().publish_t_ms - t0, int(frames.size())};
 }
 
 }  // namespace
@@ -356,7 +360,8 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
     };
     {  // orbit: 180 degrees in 2 s, events at 120 Hz, then release
       std::vector<ViewState> views;
-      begin_scenario(loop, rec, make_view(c, p, base.scene, 0, 0));  // the volume opened, the model taught
+      // The volume opened (the model taught by its first view).
+      const auto [first_ms, first_images] = begin_scenario(loop, rec, make_view(c, p, base.scene, 0, 0));
       const double begin = loop.now_ms();
       const double release = drive(loop, c.orbit_s, c.event_hz, [&](int k, int n) {
         return make_view(c, p, base.scene, c.orbit_deg * k / n, 0);
@@ -364,6 +369,7 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       loop.wait_final(120);
       InteractiveResult r = result("orbit");
       analyse(c, renderer, rec.take(), views, begin, release, r);
+      if (first_ms >= 0) r.first_view_ms = first_ms, r.first_view_images = first_images;
       results.push_back(r);
       logf(c, format_interactive_text({r}));
     }
@@ -477,6 +483,10 @@ std::string format_interactive_text(const std::vector<InteractiveResult>& rs) {
     o << "| " << r.volume << " | " << r.tf << " | " << r.scenario << " | " << f(r.frame_ms_p50) << " | "
       << f(r.render_ms_p50) << " | " << f(r.overhead_ms_p50) << " | " << f(r.convert_ms_p50) << " | "
       << f(r.misprediction_ms_p50) << " | " << r.step_frames << ", " << f(r.step_ratio_p50, "%.2f") << " |\n";
+  for (const InteractiveResult& r : rs)
+    if (r.first_view_ms)
+      o << "first view of " << r.volume << " (" << r.tf << "): final image " << f(r.first_view_ms) << " ms after opening, "
+        << r.first_view_images << " image(s) shown\n";
   o << "size " << (rs.empty() ? 0 : rs[0].size[0]) << "x" << (rs.empty() ? 0 : rs[0].size[1])
     << "; fps and frame times are display intervals of the governed frames during the interaction\n";
   return o.str();

@@ -57,6 +57,10 @@ struct InteractiveResult {
   // (median): whether the model's step-free share fits this volume.
   int step_frames = 0;
   std::optional<double> step_ratio_p50;
+  // orbit only: the volume's first view (a fresh loop, no cost model): set_view to its final
+  // image, and the images shown on the way (text output only).
+  std::optional<double> first_view_ms;
+  int first_view_images = 0;
   int frames = 0;       // interactive frames shown
   double step_max = 1;  // the largest sample-distance factor the governor used
   double full_ms = 0;   // one full render of the final view, by the loop's renderer, for scale

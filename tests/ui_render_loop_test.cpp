@@ -88,9 +88,11 @@ struct BlockingFake {
   std::condition_variable cv;
   bool block = false, blocked = false, saw_cancel = false;
   const CancelToken* token = nullptr;  // the blocked call's (valid while blocked)
+  std::vector<LatticeChunk> calls;     // what each call rendered
   RenderStats render(const Scene&, const Camera&, const RenderOptions& o, Frame& out, const CancelToken* cancel) {
     RenderStats st;
     std::unique_lock<std::mutex> lock(m);
+    calls.push_back({o.lattice_stride, o.lattice_x, o.lattice_y, o.lattice_row0, o.lattice_rows});
     if (block) {
       block = false, blocked = true, token = cancel;
       cv.notify_all();
@@ -174,6 +176,61 @@ TEST(RefinementPlan, BaseGridThenBandsCoverEveryPixel) {
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) ASSERT_EQ(hits[size_t(y) * w + x], x % g == 0 && y % g == 0 ? 2 : 1) << x << "," << y;
     }
+  }
+}
+
+TEST(RefinementPlan, TheFirstViewIsACoarseGridThenOneWholeRender) {
+  // No cost model: a stride-8 grid to show, then the whole image in one render (not bands
+  // sized by a guess).
+  const std::vector<LatticeChunk> plan = plan_refinement(875, 756, CostModel(), CostModel(), 35, 50);
+  ASSERT_EQ(plan.size(), 2u);
+  EXPECT_EQ(plan[0].stride, kMaxLatticeStride);
+  EXPECT_EQ(plan[1].stride, 1);
+  EXPECT_EQ(plan[1].row0, 0);
+  EXPECT_EQ(plan[1].height(756), 756);
+  EXPECT_EQ(plan[1].width(875), 875);
+}
+
+TEST(RenderLoop, TheFirstViewIsOneGridImageThenOneWholeRender) {
+  BlockingFake fake;
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); },
+                  [&](const Scene& s, const Camera& c, const RenderOptions& o, Frame& f, const CancelToken* t) {
+                    return fake.render(s, c, o, f, t);
+                  });
+  rec.loop = &loop;
+  ViewState v = view_of(spheres_scene(), 120, 96, 0);
+  v.tag = 3;
+  loop.set_view(v);
+  ASSERT_TRUE(loop.wait_final(20));
+  const std::vector<DisplayFrame> frames = rec.take();
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].pass, Pass::refine);
+  EXPECT_NEAR(frames[0].exact_fraction, (15.0 * 12) / (120 * 96), 1e-12);
+  EXPECT_EQ(frames[1].pass, Pass::final);
+  std::lock_guard<std::mutex> lock(fake.m);
+  ASSERT_EQ(fake.calls.size(), 2u);
+  EXPECT_EQ(fake.calls[0].stride, 8);
+  EXPECT_EQ(fake.calls[1].stride, 1);
+  EXPECT_EQ(fake.calls[1].height(96), 96);
+}
+
+TEST(RenderLoop, TheRedundantLayoutBuildsAsideAndTheImagesStayTheSame) {
+  // A fresh volume whose redundant layout is not built: the loop builds it on its own thread and
+  // renders the plain layout meanwhile; the final images equal full renders with the redundant
+  // layout (the layouts hold the same samples), before and after the build.
+  const BuiltScene b = build_scene(std::make_shared<PreparedVolume>(test::spheres()->volume()),
+                                   default_tf(test::spheres()->volume()), SceneParams{});
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); });
+  rec.loop = &loop;
+  for (double az : {0.0, 50.0}) {
+    ViewState v = view_of(b, 100, 80, az);
+    v.options.layout = Layout::redundant;
+    loop.set_view(v);
+    ASSERT_TRUE(loop.wait_final(60));
+    const Frame ref = reference_of(v);
+    EXPECT_EQ(exact_pixels(*loop.latest().frame, ref), size_t(100 * 80)) << az;
   }
 }
 

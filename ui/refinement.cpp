@@ -16,6 +16,15 @@ std::vector<LatticeChunk> plan_refinement(int w, int h, const CostModel& lattice
     plan.push_back({1, 0, 0, 0, 0});  // the whole image fits a chunk: nothing to refine through
     return plan;
   }
+  if (!band.ready()) {
+    // No cost model (the first view of a volume): chunks cannot be sized, and bands planned from
+    // the grid's time alone came out many and small (its scattered rays cost 3-5x a coherent
+    // frame's per pixel): the final image took 4-5x one render. A stride-8 grid to show at once
+    // (1/64 of the rays, about 7% of a render), then the whole image in one render.
+    plan.push_back({kMaxLatticeStride, 0, 0});
+    plan.push_back({1, 0, 0, 0, 0});
+    return plan;
+  }
   // The base grid: stride 4, coarser while its chunk would take longer than a chunk and its
   // pixels still outweigh the fixed cost.
   int first = 4;

@@ -2,7 +2,8 @@
 // renderer's pixel lattice (RenderOptions::lattice_*), so the finished image is bit-identical to
 // one full render.
 //
-// The plan: when the cost model says the whole image fits one chunk, one render of it. Else the
+// The plan: the first view of a volume (no cost model yet), a stride-8 grid and then one render
+// of the whole image. When the cost model says the whole image fits one chunk, one render of it. Else the
 // grid of stride S (4, or 8 when its 1/16 of the image would take longer than a chunk) first,
 // then the full-resolution image in bands of rows (stride 1, each sized by the cost model to fit
 // a chunk, whole tile rows) from top to bottom, so that a new image can be shown every chunk.
@@ -44,8 +45,8 @@ inline constexpr int kBandRowMultiple = 16;  // the renderer's tile rows
 inline constexpr int kDefaultBands = 4;      // without a cost model
 
 // The chunks for a w x h image. lattice: the model of base-grid chunks (in pixels); band: the
-// model of full-resolution renders (ready or not: the default plan, a stride-4 grid then
-// kDefaultBands bands); chunk_ms: the budget per chunk; whole_ms: the most one render of the
+// model of full-resolution renders (not ready: the first view, a stride-8 grid then one render
+// of the whole image); chunk_ms: the budget per chunk; whole_ms: the most one render of the
 // whole image may take (it needs no composing: default chunk_ms).
 std::vector<LatticeChunk> plan_refinement(int w, int h, const CostModel& lattice, const CostModel& band,
                                           double chunk_ms, double whole_ms = 0);

@@ -168,6 +168,7 @@ struct RenderLoop::Worker {
   // Composing the shown refinement image and the 8-bit copies, split by rows over the cores
   // (2-4 ms per 875x756 image on one thread; the renderer's workers sleep meanwhile).
   ThreadPool cpu;
+  static constexpr double kPoolMinPixels = 1 << 18;
   FrameGovernor governor;
   CostModel lattice_cost;         // base-grid chunks (their rays are spread out: a cost of their own)
   CostModel band_cost;            // full-resolution bands, in RefineImage::row_work() units
@@ -188,12 +189,42 @@ struct RenderLoop::Worker {
   std::shared_ptr<const Scene> coarse_source, coarse;
   double coarse_factor = 0;
 
-  RenderStats render(const Scene& s, const Camera& c, const RenderOptions& o, Frame& out, const CancelToken* cancel) {
-    if (loop.render_fn_) return loop.render_fn_(s, c, o, out, cancel);
-    if (!renderer || renderer_threads != o.threads) {
-      renderer = std::make_unique<Renderer>(o.threads);
-      renderer_threads = o.threads;
+  // The redundant voxel layout is built on first use, on one thread, inside the first render
+  // that asks for it: the first view of a volume took 4-5x one render (1.1-1.5 s under load,
+  // bench "first view"). The loop builds it on a thread of its own instead and renders the plain
+  // layout until it is there (the layouts hold the same samples: the same bits).
+  std::thread layout_thread;
+  std::shared_ptr<const PreparedVolume> layout_building;  // the volume being built (or built)
+  std::atomic<bool> layout_done{false};
+
+  ~Worker() {
+    if (layout_thread.joinable()) layout_thread.join();
+  }
+
+  // The layout to render `o.layout` with now.
+  Layout layout_for(const Scene& s, Layout want) {
+    if (want != Layout::redundant || !s.volume) return want;
+    if (layout_building != s.volume) {
+      if (layout_thread.joinable()) layout_thread.join();  // the last volume's (rare: a new volume mid-build)
+      layout_building = s.volume;
+      layout_done = false;
+      layout_thread = std::thread([this, v = s.volume] {
+        if (v->volume().is16) v->redundant16();
+        else v->redundant8();
+        layout_done.store(true, std::memory_order_release);
+      });
     }
+    return layout_done.load(std::memory_order_acquire) ? Layout::redundant : Layout::plain;
+  }
+
+  RenderStats render(const Scene& s, const Camera& c, const RenderOptions& opts, Frame& out, const CancelToken* cancel) {
+    if (loop.render_fn_) return loop.render_fn_(s, c, opts, out, cancel);
+    if (!renderer || renderer_threads != opts.threads) {
+      renderer = std::make_unique<Renderer>(opts.threads);
+      renderer_threads = opts.threads;
+    }
+    RenderOptions o = opts;
+    o.layout = layout_for(s, opts.layout);
     return renderer->render(s, c, o, out, cancel);
   }
 
@@ -217,7 +248,10 @@ struct RenderLoop::Worker {
     if (f.frame) {
       const auto t = std::chrono::steady_clock::now();
       std::shared_ptr<Frame8> f8 = pool8.acquire(f.frame->width, f.frame->height);
-      to_rgba8(*f.frame, *f8, &cpu);
+      // (A small frame on this thread alone: under load the pool's second thread may be
+      // descheduled, and its join then costs more than the copy; measured 2.6 ms for a 263x227
+      // copy at load 9.)
+      to_rgba8(*f.frame, *f8, double(f.frame->width) * f.frame->height >= kPoolMinPixels ? &cpu : nullptr);
       f.frame8 = std::move(f8);
       f.convert_ms = ms_since(t);
     }
@@ -370,6 +404,9 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
     // image needs none, and takes the 50 ms. Whether it fits: the governed frames' model (at
     // step factor 1 its work is pixels).
     const double chunk_ms = 0.7 * kRefineChunkMs;
+    // The first view (no cost model yet): a coarse grid, then one render of the whole image
+    // (plan_refinement), not re-planned into bands by the grid's time.
+    const bool first_view = !governor.model().ready();
     std::vector<LatticeChunk> plan = plan_refinement(fw, fh, lattice_cost, governor.model(), chunk_ms, kRefineChunkMs);
     // The bands' model, in row_work() units, once the base grid is known (below).
     CostModel bands;
@@ -421,27 +458,31 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       } else {
         lattice_cost.add(px, ms);
       }
-      // Until governed frames have taught the governor, the chunks do (its first interaction
-      // then starts near the budget).
-      if (!governor_taught) governor.report(px, 1, ms);
+      // Until governed frames have taught the governor, the full-resolution chunks do (its
+      // first interaction then starts near the budget). Not a grid's: its scattered rays cost
+      // 3-5x a coherent frame's per pixel.
+      if (!governor_taught && c.stride == 1) governor.report(px, 1, ms);
       image.add(c, scratch);
       if (c.stride > 1 && i == 0 && image.complete_stride() > 0) {
         // The base grid shows where the rays will cost (the object) and where ESS makes them
         // almost free: plan the bands by it.
+        // (The first view keeps its plan: the whole image next.)
         row_work = image.row_work();
-        if (!band_cost.ready()) {
-          // No band measured yet: the governed frames' per-pixel model, spread over the work.
-          double total = 0;
-          for (double rw : row_work) total += rw;
-          const double full_ms = governor.model().predict(double(fw) * fh);
-          if (governor.model().ready() && total > 0)
-            bands.add(total, full_ms), bands.add(total / 4, governor.model().predict(double(fw) * fh / 4));
-        } else {
-          bands = band_cost;
+        if (!first_view) {
+          if (!band_cost.ready()) {
+            // No band measured yet: the governed frames' per-pixel model, spread over the work.
+            double total = 0;
+            for (double rw : row_work) total += rw;
+            const double full_ms = governor.model().predict(double(fw) * fh);
+            if (governor.model().ready() && total > 0)
+              bands.add(total, full_ms), bands.add(total / 4, governor.model().predict(double(fw) * fh / 4));
+          } else {
+            bands = band_cost;
+          }
+          const std::vector<LatticeChunk> b = plan_bands(row_work, 0, bands, chunk_ms);
+          plan.resize(1);
+          plan.insert(plan.end(), b.begin(), b.end());
         }
-        const std::vector<LatticeChunk> b = plan_bands(row_work, 0, bands, chunk_ms);
-        plan.resize(1);
-        plan.insert(plan.end(), b.begin(), b.end());
       }
       const double now = ms_since(t_start);
       out.render_ms = now;
