@@ -18,6 +18,7 @@ if(TAUVIEW_BUILD_UI)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   # Only libOSMesa: every GL call goes through OSMesaGetProcAddress (ui/gl_loader.h).
   tauview_test(display_test SOURCES display_test.cpp LABELS gl LIBS tauview_gl_display PkgConfig::OSMESA)
+  tauview_test(ui_compose_plan_test SOURCES ui_compose_plan_test.cpp LABELS unit LIBS tauview_ui_compose)
 
   find_program(XVFB Xvfb)
   find_program(XDOTOOL xdotool)

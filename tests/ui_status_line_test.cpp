@@ -21,7 +21,7 @@ TEST(StatusLine, FormatsEveryFigure) {
   f.table_size = 1024;
   f.bake_us = 35.4, f.ess_us = 120.6;
   EXPECT_EQ(format_status_line(f),
-            "12.5 ms/frame  |  80 fps (UI 60 fps, 4.2 ms)  |  1.23 M samples  |  640 x 480  |  "
+            "12.5 ms/frame  |  80 fps (UI 60 fps, 4.2 ms CPU)  |  1.23 M samples  |  640 x 480  |  "
             "preint-exact  |  avx2  |  redundant  |  table 1024: 35 us + ESS 121 us");
 }
 
@@ -32,7 +32,7 @@ TEST(StatusLine, ZeroMsGivesZeroFpsNotInfinity) {
   f.method = Method::standard;
   f.isa = Isa::scalar;
   EXPECT_EQ(format_status_line(f),
-            "0.0 ms/frame  |  0 fps (UI 0 fps, 0.0 ms)  |  999 samples  |  8 x 16  |  standard  |  scalar  |  "
+            "0.0 ms/frame  |  0 fps (UI 0 fps, 0.0 ms CPU)  |  999 samples  |  8 x 16  |  standard  |  scalar  |  "
             "plain  |  table 256: 0 us + ESS 0 us");
 }
 

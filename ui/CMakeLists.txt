@@ -46,7 +46,11 @@ target_link_libraries(tauview_gl_display PUBLIC tauview_renderer PRIVATE tauview
 # [SECTION] The ImGui application
 find_package(glfw3 3.3 REQUIRED)
 find_package(OpenGL REQUIRED)
-add_library(tauview_ui STATIC tf_editor_widget.cpp viewer_app.cpp viewer_menus.cpp viewer_panels.cpp)
+# What the window redraws, from ImGui's draw data alone (no GL: unit tested).
+add_library(tauview_ui_compose STATIC compose_plan.cpp)
+target_include_directories(tauview_ui_compose PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tauview_ui_compose PUBLIC tauview_imgui PRIVATE tauview_warnings)
+add_library(tauview_ui STATIC tf_editor_widget.cpp viewer_app.cpp viewer_menus.cpp viewer_panels.cpp window_composer.cpp)
 target_include_directories(tauview_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tauview_ui PUBLIC tauview_viewer_model tauview_gl_display
-  PRIVATE tauview_imgui glfw OpenGL::GL ${CMAKE_DL_LIBS} tauview_warnings)
+  PRIVATE tauview_ui_compose tauview_imgui glfw OpenGL::GL ${CMAKE_DL_LIBS} tauview_warnings)

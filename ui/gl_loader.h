@@ -36,7 +36,8 @@ typedef void(APIENTRYP PFNGLDRAWARRAYSPROC_)(GLenum mode, GLint first, GLsizei c
   X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers) X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)         \
   X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                                                 \
   X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)                                             \
-  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)                                         \
+  X(PFNGLENABLEPROC, Enable) X(PFNGLSCISSORPROC, Scissor) X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)
 
 #define TAUVIEW_GL_DECLARE(type, name) extern type name;
 TAUVIEW_GL_FUNCTIONS(TAUVIEW_GL_DECLARE)

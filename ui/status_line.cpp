@@ -20,7 +20,7 @@ std::string human_count(double n) {
 std::string format_status_line(const StatusFigures& f) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "%.1f ms/frame  |  %.0f fps (UI %.0f fps, %.1f ms)  |  %s samples  |  %d x %d  |  %s  |  %s  |  "
+                "%.1f ms/frame  |  %.0f fps (UI %.0f fps, %.1f ms CPU)  |  %s samples  |  %d x %d  |  %s  |  %s  |  "
                 "%s  |  table %d: %.0f us + ESS %.0f us",
                 f.ms, f.ms > 0 ? 1000.0 / f.ms : 0.0, f.ui_fps, f.ui_ms,
                 human_count(double(f.samples)).c_str(), f.width, f.height, method_name(f.method),

@@ -12,7 +12,7 @@ namespace tauview::ui {
 struct StatusFigures {
   double ms = 0;      // render time of the frame on screen
   double ui_fps = 0;  // frames the UI draws per second
-  double ui_ms = 0;   // what one UI frame costs (ImGui, the display upload, GL draw and swap)
+  double ui_ms = 0;   // the UI thread's CPU ms per drawn frame (ImGui, upload, GL draw under llvmpipe)
   uint64_t samples = 0;
   int width = 0, height = 0;
   Method method = Method::preint;
@@ -22,7 +22,7 @@ struct StatusFigures {
   Layout layout = Layout::plain;   // the voxel layout the frame was rendered from
 };
 
-// "12.5 ms/frame  |  80 fps (UI 60 fps, 4.2 ms)  |  1.23 M samples  |  640 x 480  |  preint  |
+// "12.5 ms/frame  |  80 fps (UI 60 fps, 4.2 ms CPU)  |  1.23 M samples  |  640 x 480  |  preint  |
 // avx2  |  redundant  |  table 256: 35 us + ESS 120 us" (on one line). fps is 1000 / ms (0 when
 // ms is 0).
 std::string format_status_line(const StatusFigures& f);

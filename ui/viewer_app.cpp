@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <memory>
 #include <thread>
+#include <ctime>
 
 #include "error.h"
 #include "frame_display.h"
@@ -27,6 +28,7 @@
 #include "io/image_io.h"
 #include "viewer_controller.h"
 #include "viewer_panels.h"
+#include "window_composer.h"
 
 namespace tauview::ui {
 
@@ -34,6 +36,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+// The UI thread's own CPU time: under llvmpipe the GL draw runs on it (LP_NUM_THREADS=0 below).
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 std::string glfw_error_text;
 void glfw_error(int, const char* text) { glfw_error_text = text ? text : "unknown GLFW error"; }
@@ -84,6 +92,7 @@ class ViewerWindow {
   std::string ini_path_, title_;
   WindowLayout layout_;
   std::unique_ptr<FrameDisplay> display_;  // lives while the GL context does
+  std::unique_ptr<WindowComposer> composer_;  // likewise
 
   // The UI's frame rate for the status line.
   Clock::time_point fps_t0_ = Clock::now();
@@ -145,6 +154,11 @@ void ViewerWindow::open_window() {
   if (const char* missing = gl::load([](const char* n) { return reinterpret_cast<void*>(glfwGetProcAddress(n)); }))
     throw Error(std::string("cannot open a window: OpenGL function ") + missing + " is missing");
   display_ = std::make_unique<FrameDisplay>();
+  composer_ = std::make_unique<WindowComposer>();
+  // TAUVIEW_UI_CACHE=0 draws every UI frame whole (to compare); TAUVIEW_UI_CHECK=1 checks
+  // each composed frame against a whole redraw (the e2e test).
+  if (const char* e = std::getenv("TAUVIEW_UI_CACHE"); e && std::strcmp(e, "0") == 0) composer_->set_enabled(false);
+  if (const char* e = std::getenv("TAUVIEW_UI_CHECK"); e && std::strcmp(e, "1") == 0) composer_->set_check(true);
   if (std::string log = display_->init(); !log.empty()) throw Error("display shaders failed to compile: " + log);
 
   float xs = 1, ys = 1;
@@ -246,6 +260,7 @@ void ViewerWindow::close_window() {
   if (ImGui::GetIO().IniFilename) ImGui::SaveIniSettingsToDisk(ImGui::GetIO().IniFilename);
   ImGui::GetIO().IniFilename = nullptr;  // saved above, with the window still there to measure
   display_.reset();
+  composer_.reset();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
@@ -270,7 +285,7 @@ void ViewerWindow::save_window_png(const std::string& path) {
 // [SECTION] Frame loop (layout, display, screenshots, idle throttling)
 
 void ViewerWindow::frame() {
-  const Clock::time_point t0 = Clock::now();
+  const double cpu0 = thread_cpu_seconds();
   ViewerController& c = controller_;
   c.poll();
   if (c.quit_requested()) glfwSetWindowShouldClose(window_, GLFW_TRUE);
@@ -336,14 +351,15 @@ void ViewerWindow::frame() {
   // renderer's cores llvmpipe's rasterising for nothing (measured under Xvfb: during a drag the
   // UI thread used 2x the CPU of the render threads). The input is still taken (the ImGui frame
   // above); only the GL draw and the swap are skipped.
-  if (c.dragging() && !display_changed && !cfg_.screenshot) return;
+  if (c.dragging() && !display_changed && !cfg_.screenshot) {
+    ui_seconds_ += thread_cpu_seconds() - cpu0;  // counted in the next drawn frame's cost
+    return;
+  }
   int fbw = 0, fbh = 0;
   glfwGetFramebufferSize(window_, &fbw, &fbh);
-  gl::Viewport(0, 0, fbw, fbh);
-  const auto& bg = c.background();
-  gl::ClearColor(bg[0], bg[1], bg[2], 1);
-  gl::Clear(GL_COLOR_BUFFER_BIT);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  // Only the view and the lists that changed are rasterised (window_composer.h): a new
+  // rendered frame during a drag no longer redraws the side panel.
+  composer_->draw(*ImGui::GetDrawData(), "##view", c.background(), fbw, fbh);
 
   // Window screenshots read the back buffer now, before the swap.
   if (std::string path = c.take_window_shot(); !path.empty()) {
@@ -361,10 +377,11 @@ void ViewerWindow::frame() {
   glfwSwapBuffers(window_);
   c.frame_displayed();
 
-  // The UI's own figures for the status line, over half a second: frames drawn, and the wall
-  // time of one (under llvmpipe the GL draw and swap run on the same two cores as the renderer).
+  // The UI's own figures for the status line, over half a second: frames drawn, and the UI
+  // thread's CPU time per drawn frame, with the undrawn frames' share (under llvmpipe the GL
+  // draw runs on this thread, on the same two cores as the renderer).
   ++fps_frames_;
-  ui_seconds_ += seconds_since(t0);
+  ui_seconds_ += thread_cpu_seconds() - cpu0;
   if (double dt = seconds_since(fps_t0_); dt >= 0.5) {
     panels_.ui_fps = fps_frames_ / dt, panels_.ui_ms = 1000 * ui_seconds_ / fps_frames_;
     fps_frames_ = 0, ui_seconds_ = 0, fps_t0_ = Clock::now();

@@ -15,8 +15,9 @@ struct PanelState {
   double window_field[2] = {0, 255};
   bool window_editing = false;
   float ui_scale = 1;
-  // The UI's own figures for the status line: frames drawn per second and the CPU time one
-  // costs (ImGui's frame, the display upload, the GL draw and swap).
+  // The UI's own figures for the status line: frames drawn per second and the UI thread's CPU
+  // time per drawn frame (ImGui's frame, the display upload, the GL draw and swap; without a
+  // GPU, llvmpipe rasterises on this thread).
   double ui_fps = 0, ui_ms = 0;
   int screenshot_counter = 0;  // F12's tauview_window_NNN.png
 };

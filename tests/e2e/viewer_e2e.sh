@@ -131,7 +131,10 @@ png_size() { python3 -c "import struct,sys;d=open(sys.argv[1],'rb').read(24);pri
 [ "$(png_size h.png)" = "700x500" ] || fail "the saved window size was not restored: $(png_size h.png)"
 
 step "interactive: drag rotates, TF click edits, Ctrl+Z undoes"
-timeout 300 "$TAUVIEW" builtin:marschner-lobb "${common[@]}" --step 1 --frame-log frames.csv > viewer.log 2>&1 &
+# TAUVIEW_UI_CHECK=1: each UI frame drawn from the cached panels is also drawn whole and compared
+# (ui/window_composer.h); the check at the end of this run fails on any difference.
+TAUVIEW_UI_CHECK=1 timeout 300 "$TAUVIEW" builtin:marschner-lobb "${common[@]}" --step 1 --frame-log frames.csv \
+  > viewer.log 2>&1 &
 viewer=$!
 pids+=($viewer)
 wid=$(timeout 30 xdotool search --sync --name '^tauview' | head -n1) || fail "no viewer window"
@@ -422,6 +425,13 @@ check differ after_session2.png help.png 250 150 750 550 2 || fail "F1 showed no
 kill -0 "$viewer" || fail "viewer died: $(cat viewer.log)"
 kill "$viewer"
 wait "$viewer" 2>/dev/null || true
+
+step "the cached UI: every composed frame equals a whole redraw"
+# Over everything above (drags, hovers, TF clicks, dialogs, menus, resize): a panel change the
+# cache missed, or a view not drawn over it, would differ from the whole redraw.
+if grep -q "pixels differ" viewer.log; then fail "composed UI frames differ: $(grep -m3 'pixels differ' viewer.log)"; fi
+grep -q "ui check: .* composed frames, all equal" viewer.log || fail "no composed UI frame was checked: $(tail -5 viewer.log)"
+echo "  $(grep 'ui check: .* composed frames' viewer.log | tail -1)"
 
 step "a 512^3 uint16 volume loads on a background thread: the progress bar moves"
 # 256 MiB of zeros as a sparse file (no disk used); the name gives dims and type.
