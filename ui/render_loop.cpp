@@ -56,8 +56,8 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 
 // [SECTION] Public calls
 
-RenderLoop::RenderLoop(std::function<void()> on_publish)
-    : on_publish_(std::move(on_publish)), thread_([this] { run(); }) {}
+RenderLoop::RenderLoop(std::function<void()> on_publish, RenderFn render)
+    : on_publish_(std::move(on_publish)), render_fn_(std::move(render)), thread_([this] { run(); }) {}
 
 RenderLoop::~RenderLoop() {
   {
@@ -165,6 +165,9 @@ struct RenderLoop::Worker {
   int renderer_threads = -1;
   FramePool pool;
   Frame8Pool pool8;
+  // Composing the shown refinement image and the 8-bit copies, split by rows over the cores
+  // (2-4 ms per 875x756 image on one thread; the renderer's workers sleep meanwhile).
+  ThreadPool cpu;
   FrameGovernor governor;
   CostModel lattice_cost;         // base-grid chunks (their rays are spread out: a cost of their own)
   CostModel band_cost;            // full-resolution bands, in RefineImage::row_work() units
@@ -176,17 +179,22 @@ struct RenderLoop::Worker {
   bool interactive_full = false;     // ... rendered at full quality
   double shown_scale = 1;            // the scale of the image on screen
   bool shown_interactive = false;
+  // The display interval's clock: since when the loop has worked without waiting for input (the
+  // last interactive frame's publish, or the end of a wait; -1 after anything else), and the
+  // time it took the current view.
+  double busy_since = -1, start_t = 0;
   Frame scratch;                     // refinement chunks (compact frames), reused
   // The scene at a larger sample distance (governed frames at the scale floor), cached.
   std::shared_ptr<const Scene> coarse_source, coarse;
   double coarse_factor = 0;
 
-  Renderer& renderer_for(const RenderOptions& o) {
+  RenderStats render(const Scene& s, const Camera& c, const RenderOptions& o, Frame& out, const CancelToken* cancel) {
+    if (loop.render_fn_) return loop.render_fn_(s, c, o, out, cancel);
     if (!renderer || renderer_threads != o.threads) {
       renderer = std::make_unique<Renderer>(o.threads);
       renderer_threads = o.threads;
     }
-    return *renderer;
+    return renderer->render(s, c, o, out, cancel);
   }
 
   std::shared_ptr<const Scene> scene_at(const std::shared_ptr<const Scene>& s, double factor) {
@@ -204,13 +212,24 @@ struct RenderLoop::Worker {
 
   void interactive(const ViewState& v, uint64_t version, double input_t, uint64_t release_gen);
   // Publishes with the frame's 8-bit copy (the display uploads that).
-  void send(DisplayFrame f, bool final_for_view, uint64_t version) {
+  // Returns the clock time just before publishing.
+  double send(DisplayFrame f, bool final_for_view, uint64_t version) {
     if (f.frame) {
+      const auto t = std::chrono::steady_clock::now();
       std::shared_ptr<Frame8> f8 = pool8.acquire(f.frame->width, f.frame->height);
-      to_rgba8(*f.frame, *f8);
+      to_rgba8(*f.frame, *f8, &cpu);
       f.frame8 = std::move(f8);
+      f.convert_ms = ms_since(t);
+    }
+    f.start_t_ms = start_t;
+    const double now = loop.now_ms();
+    if (f.pass == Pass::interactive && f.error.empty()) {
+      // What the interval had besides the render (the bench's "frame ms" is the interval).
+      f.overhead_ms = std::max(0.0, now - (busy_since >= 0 ? busy_since : start_t) - f.render_ms);
+      governor.report_overhead(f.overhead_ms);
     }
     loop.publish(std::move(f), final_for_view, version);
+    return now;
   }
   void refine(const ViewState& v, uint64_t version, uint64_t gen, double input_t);
 };
@@ -232,6 +251,7 @@ void RenderLoop::run() {
         }
         if (!has_view_) {
           wake_.wait(lock);
+          w.busy_since = now_ms();
           continue;
         }
         if (interacting_) {
@@ -242,10 +262,12 @@ void RenderLoop::run() {
             continue;
           }
           wake_.wait_for(lock, std::chrono::duration<double, std::milli>(kRestMs - idle));
+          w.busy_since = now_ms();
           continue;
         }
         if (final_version_ != view_version_) break;
         wake_.wait(lock);
+        w.busy_since = now_ms();
       }
       v = view_;
       version = view_version_;
@@ -255,6 +277,7 @@ void RenderLoop::run() {
       interacting = interacting_;
       input_t = last_input_ms_;
     }
+    w.start_t = now_ms();
     if (interacting) {
       w.interactive(v, version, input_t, release_gen);
     } else {
@@ -262,6 +285,7 @@ void RenderLoop::run() {
         w.governor.end_interaction();
         w.governor_interacting = false;
       }
+      w.busy_since = -1;  // a refinement is no part of a display interval of governed frames
       w.refine(v, version, gen, input_t);
     }
   }
@@ -286,6 +310,7 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
   out.step_factor = choice.step_factor;
   out.input_t_ms = input_t;
   out.tag = v.tag;
+  if (governor.model().ready()) out.predicted_ms = governor.model().predict(frame_work(double(w) * h, choice.step_factor));
   try {
     if (!v.scene) throw Error("no scene to render");
     const std::shared_ptr<const Scene> scene = scene_at(v.scene, choice.step_factor);
@@ -300,9 +325,12 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
     const bool full = w == fw && h == fh && choice.step_factor <= 1;
     const CancelToken cancel = full ? CancelToken{&loop.stop_gen_, 0} : CancelToken{&loop.release_gen_, release_gen};
     const auto t = std::chrono::steady_clock::now();
-    out.stats = renderer_for(o).render(*scene, v.camera, o, *frame, &cancel);
+    out.stats = render(*scene, v.camera, o, *frame, &cancel);
     out.render_ms = ms_since(t);
-    if (out.stats.cancelled) return loop.count_cancel();
+    if (out.stats.cancelled) {
+      busy_since = -1;
+      return loop.count_cancel();
+    }
     governor.report(double(w) * h, choice.step_factor, out.render_ms);
     governor_taught = true;
     out.step = scene->tables->step;
@@ -314,7 +342,7 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
   interactive_view = v;
   interactive_full = out.error.empty() && w == fw && h == fh && choice.step_factor <= 1;
   shown_scale = choice.scale, shown_interactive = true;
-  send(std::move(out), false, version);
+  busy_since = send(std::move(out), false, version);
 }
 
 // [SECTION] Progressive refinement
@@ -349,12 +377,11 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
     const auto t_start = std::chrono::steady_clock::now();
     RenderOptions o = v.options;
     o.width = fw, o.height = fh;
-    Renderer& r = renderer_for(o);
     if (plan.size() == 1 && plan[0].stride == 1 && plan[0].row0 == 0 && plan[0].rows == 0) {
       // One render of the whole image, straight into the frame to publish.
       o.lattice_stride = 1, o.lattice_x = o.lattice_y = 0, o.lattice_row0 = o.lattice_rows = 0;
       std::shared_ptr<Frame> frame = pool.acquire(fw, fh);
-      out.stats = r.render(scene, v.camera, o, *frame, &cancel);
+      out.stats = render(scene, v.camera, o, *frame, &cancel);
       const double ms = ms_since(t_start);
       if (out.stats.cancelled) return loop.count_cancel();
       if (!governor_taught) governor.report(double(fw) * fh, 1, ms);
@@ -378,7 +405,7 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       o.lattice_stride = c.stride, o.lattice_x = c.x, o.lattice_y = c.y;
       o.lattice_row0 = c.row0, o.lattice_rows = c.rows;
       const auto t = std::chrono::steady_clock::now();
-      out.stats = r.render(scene, v.camera, o, scratch, &cancel);
+      out.stats = render(scene, v.camera, o, scratch, &cancel);
       const double ms = ms_since(t);
       if (out.stats.cancelled) return loop.count_cancel();
       const double px = double(scratch.width) * scratch.height;
@@ -442,7 +469,7 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       // left would only delay the cancel.
       if (cancel.cancelled()) return loop.count_cancel();
       std::shared_ptr<Frame> shown = pool.acquire(fw, fh);
-      image.compose(*shown);
+      image.compose(*shown, &cpu);
       DisplayFrame f = out;
       f.pass = Pass::refine;
       f.frame = std::move(shown);
