@@ -18,6 +18,7 @@ if(TAUVIEW_BUILD_UI)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   # Only libOSMesa: every GL call goes through OSMesaGetProcAddress (ui/gl_loader.h).
   tauview_test(display_test SOURCES display_test.cpp LABELS gl LIBS tauview_gl_display PkgConfig::OSMESA)
+  tauview_test(ui_compose_plan_test SOURCES ui_compose_plan_test.cpp LABELS unit LIBS tauview_ui_compose)
 
   find_program(XVFB Xvfb)
   find_program(XDOTOOL xdotool)
@@ -32,7 +33,7 @@ if(TAUVIEW_BUILD_UI)
     message(STATUS "Xvfb, xdotool, import, xprop or Xlib missing: the viewer's end-to-end test is not run")
   endif()
   add_executable(ui_image_check e2e/ui_image_check.cpp)
-  target_link_libraries(ui_image_check PRIVATE tauview_io tauview_warnings)
+  target_link_libraries(ui_image_check PRIVATE tauview_test_images tauview_warnings)
   if(TARGET X11::X11)
     # Drops a file on the viewer's window through XDND (xdotool cannot).
     add_executable(xdnd_drop e2e/xdnd_drop.cpp)

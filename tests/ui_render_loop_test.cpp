@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cstring>
 #include <mutex>
 #include <thread>
@@ -77,6 +79,48 @@ size_t exact_pixels(const Frame& got, const Frame& ref) {
   return n;
 }
 
+// A renderer that does not render: every pixel (0.25, 0.5, 0.75, 1), the frame sized as
+// Renderer::render sizes it (a lattice chunk's compact frame). With `block` set, the next call
+// stays in flight until its token is cancelled (20 s at most: the test then fails), so a test
+// can act on a frame in flight without depending on timing.
+struct BlockingFake {
+  std::mutex m;
+  std::condition_variable cv;
+  bool block = false, blocked = false, saw_cancel = false;
+  const CancelToken* token = nullptr;  // the blocked call's (valid while blocked)
+  std::vector<LatticeChunk> calls;     // what each call rendered
+  RenderStats render(const Scene&, const Camera&, const RenderOptions& o, Frame& out, const CancelToken* cancel) {
+    RenderStats st;
+    std::unique_lock<std::mutex> lock(m);
+    calls.push_back({o.lattice_stride, o.lattice_x, o.lattice_y, o.lattice_row0, o.lattice_rows});
+    if (block) {
+      block = false, blocked = true, token = cancel;
+      cv.notify_all();
+      lock.unlock();
+      for (int i = 0; i < 20000 && !(cancel && cancel->cancelled()); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      lock.lock();
+      blocked = false, token = nullptr;
+      saw_cancel = st.cancelled = cancel && cancel->cancelled();
+      cv.notify_all();
+      if (st.cancelled) return st;
+    }
+    const LatticeChunk c{o.lattice_stride, o.lattice_x, o.lattice_y, o.lattice_row0, o.lattice_rows};
+    out.resize(c.width(o.width), c.height(o.height));
+    for (size_t i = 0; i < out.rgba.size(); ++i) out.rgba[i] = float(i % 4 + 1) / 4.0f;
+    return st;
+  }
+  bool wait_blocked(bool want) {
+    std::unique_lock<std::mutex> lock(m);
+    return cv.wait_for(lock, std::chrono::seconds(20), [&] { return blocked == want; });
+  }
+  // Whether the blocked call's token is cancelled now (false when no call is blocked).
+  bool blocked_and_cancelled() {
+    std::lock_guard<std::mutex> lock(m);  // the call cannot return while this is held
+    return blocked && token && token->cancelled();
+  }
+};
+
 }  // namespace
 
 TEST(RefinementPlan, BaseGridThenBandsCoverEveryPixel) {
@@ -135,6 +179,61 @@ TEST(RefinementPlan, BaseGridThenBandsCoverEveryPixel) {
   }
 }
 
+TEST(RefinementPlan, TheFirstViewIsACoarseGridThenOneWholeRender) {
+  // No cost model: a stride-8 grid to show, then the whole image in one render (not bands
+  // sized by a guess).
+  const std::vector<LatticeChunk> plan = plan_refinement(875, 756, CostModel(), CostModel(), 35, 50);
+  ASSERT_EQ(plan.size(), 2u);
+  EXPECT_EQ(plan[0].stride, kMaxLatticeStride);
+  EXPECT_EQ(plan[1].stride, 1);
+  EXPECT_EQ(plan[1].row0, 0);
+  EXPECT_EQ(plan[1].height(756), 756);
+  EXPECT_EQ(plan[1].width(875), 875);
+}
+
+TEST(RenderLoop, TheFirstViewIsOneGridImageThenOneWholeRender) {
+  BlockingFake fake;
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); },
+                  [&](const Scene& s, const Camera& c, const RenderOptions& o, Frame& f, const CancelToken* t) {
+                    return fake.render(s, c, o, f, t);
+                  });
+  rec.loop = &loop;
+  ViewState v = view_of(spheres_scene(), 120, 96, 0);
+  v.tag = 3;
+  loop.set_view(v);
+  ASSERT_TRUE(loop.wait_final(20));
+  const std::vector<DisplayFrame> frames = rec.take();
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].pass, Pass::refine);
+  EXPECT_NEAR(frames[0].exact_fraction, (15.0 * 12) / (120 * 96), 1e-12);
+  EXPECT_EQ(frames[1].pass, Pass::final);
+  std::lock_guard<std::mutex> lock(fake.m);
+  ASSERT_EQ(fake.calls.size(), 2u);
+  EXPECT_EQ(fake.calls[0].stride, 8);
+  EXPECT_EQ(fake.calls[1].stride, 1);
+  EXPECT_EQ(fake.calls[1].height(96), 96);
+}
+
+TEST(RenderLoop, TheRedundantLayoutBuildsAsideAndTheImagesStayTheSame) {
+  // A fresh volume whose redundant layout is not built: the loop builds it on its own thread and
+  // renders the plain layout meanwhile; the final images equal full renders with the redundant
+  // layout (the layouts hold the same samples), before and after the build.
+  const BuiltScene b = build_scene(std::make_shared<PreparedVolume>(test::spheres()->volume()),
+                                   default_tf(test::spheres()->volume()), SceneParams{});
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); });
+  rec.loop = &loop;
+  for (double az : {0.0, 50.0}) {
+    ViewState v = view_of(b, 100, 80, az);
+    v.options.layout = Layout::redundant;
+    loop.set_view(v);
+    ASSERT_TRUE(loop.wait_final(60));
+    const Frame ref = reference_of(v);
+    EXPECT_EQ(exact_pixels(*loop.latest().frame, ref), size_t(100 * 80)) << az;
+  }
+}
+
 TEST(RefinementPlan, OneWholeRenderWhenItFitsTheChunkTime) {
   // 45 ms for 875x756: over a chunk (35 ms, which leaves time to compose), within the 50 ms
   // that one whole render (nothing to compose) may take.
@@ -180,6 +279,44 @@ TEST(RefineImage, InterpolatesFromTheFinestCompleteGridAndEndsExact) {
   }
   EXPECT_TRUE(img.complete());
   EXPECT_EQ(std::memcmp(img.pixels().rgba.data(), full.rgba.data(), full.rgba.size() * 4), 0);
+}
+
+TEST(RefineImage, ComposingAndConvertingOverAPoolGiveTheSameBits) {
+  // Odd sizes (a last piece of rows shorter than the others), a partly cast image at every grid
+  // stride, and values outside [0, 1] and NaN for the 8-bit copy.
+  const int w = 71, h = 53;
+  Frame full;
+  full.resize(w, h);
+  for (size_t i = 0; i < full.rgba.size(); ++i) full.rgba[i] = float((i * 2654435761u) % 1000) / 900.0f - 0.05f;
+  full.rgba[17] = NAN;
+  ThreadPool pool(1);
+  for (const int stride : {8, 4, 2, 1}) {
+    RefineImage img;
+    img.reset(w, h, std::make_shared<Frame>());
+    // Every pixel of the grid, plus one band at full resolution.
+    for (const LatticeChunk c : {LatticeChunk{stride, 0, 0}, LatticeChunk{1, 0, 0, 16, 16}}) {
+      Frame compact;
+      compact.resize(c.width(w), c.height(h));
+      for (int j = 0; j < compact.height; ++j)
+        for (int i = 0; i < compact.width; ++i)
+          std::memcpy(&compact.rgba[(size_t(j) * compact.width + i) * 4],
+                      full.pixel(c.x + c.stride * i, c.y + c.stride * (c.row0 + j)), 16);
+      img.add(c, compact);
+    }
+    ASSERT_EQ(img.complete_stride(), stride);
+    Frame one, split;
+    img.compose(one);
+    img.compose(split, &pool);
+    ASSERT_EQ(one.rgba.size(), split.rgba.size());
+    EXPECT_EQ(std::memcmp(one.rgba.data(), split.rgba.data(), one.rgba.size() * sizeof(float)), 0) << stride;
+  }
+  Frame8 a, b;
+  to_rgba8(full, a);
+  to_rgba8(full, b, &pool);
+  EXPECT_TRUE(a.rgba == b.rgba);
+  EXPECT_EQ(b.rgba[17], 0);                        // NaN
+  EXPECT_EQ(b.width, w);
+  EXPECT_EQ(b.height, h);
 }
 
 TEST(RenderLoop, RefinementEndsBitIdenticalToAFullRenderAndNeverGetsWorse) {
@@ -351,4 +488,39 @@ TEST(FramePool, ReusesAFrameOnceItsLastReaderDropsIt) {
   // A frame released on another thread comes back too.
   std::thread([f = std::move(c)]() mutable { f.reset(); }).join();
   EXPECT_EQ(pool.free_count(), 1u);
+}
+
+TEST(RenderLoop, AReleaseCancelsTheGovernedFrameInFlightAndAMoveDoesNot) {
+  BlockingFake fake;
+  fake.block = true;
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); },
+                  [&](const Scene& s, const Camera& c, const RenderOptions& o, Frame& f, const CancelToken* t) {
+                    return fake.render(s, c, o, f, t);
+                  });
+  rec.loop = &loop;
+  const BuiltScene b = spheres_scene();
+  ViewState a = view_of(b, 120, 96, 0);
+  a.tag = 1;
+  // No cost model yet: the governed frame is at half scale, so a release may cancel it.
+  loop.interact(InputPhase::start, a);
+  ASSERT_TRUE(fake.wait_blocked(true)) << "no governed frame went in flight";
+  ViewState moved = view_of(b, 120, 96, 10);
+  moved.tag = 2;
+  loop.interact(InputPhase::move, moved);
+  EXPECT_FALSE(fake.blocked_and_cancelled()) << "a move cancelled the governed frame in flight";
+  EXPECT_TRUE(fake.wait_blocked(true));
+  loop.interact(InputPhase::end, moved);
+  ASSERT_TRUE(fake.wait_blocked(false));
+  EXPECT_TRUE(fake.saw_cancel) << "the release did not cancel the governed frame in flight";
+  ASSERT_TRUE(loop.wait_final(20));
+  EXPECT_EQ(loop.cancelled_count(), 1u);
+  const std::vector<DisplayFrame> frames = rec.take();
+  ASSERT_FALSE(frames.empty());
+  for (const DisplayFrame& f : frames) EXPECT_NE(f.pass, Pass::interactive) << "the cancelled frame was shown";
+  EXPECT_EQ(frames.front().cancelled, 1u);
+  EXPECT_EQ(frames.back().pass, Pass::final);
+  EXPECT_EQ(frames.back().tag, 2u);
+  EXPECT_EQ(frames.back().frame->width, 120);
+  EXPECT_EQ(frames.back().frame->rgba[2], 0.75f);
 }

@@ -56,8 +56,8 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 
 // [SECTION] Public calls
 
-RenderLoop::RenderLoop(std::function<void()> on_publish)
-    : on_publish_(std::move(on_publish)), thread_([this] { run(); }) {}
+RenderLoop::RenderLoop(std::function<void()> on_publish, RenderFn render)
+    : on_publish_(std::move(on_publish)), render_fn_(std::move(render)), thread_([this] { run(); }) {}
 
 RenderLoop::~RenderLoop() {
   {
@@ -165,6 +165,10 @@ struct RenderLoop::Worker {
   int renderer_threads = -1;
   FramePool pool;
   Frame8Pool pool8;
+  // Composing the shown refinement image and the 8-bit copies, split by rows over the cores
+  // (2-4 ms per 875x756 image on one thread; the renderer's workers sleep meanwhile).
+  ThreadPool cpu;
+  static constexpr double kPoolMinPixels = 1 << 18;
   FrameGovernor governor;
   CostModel lattice_cost;         // base-grid chunks (their rays are spread out: a cost of their own)
   CostModel band_cost;            // full-resolution bands, in RefineImage::row_work() units
@@ -176,17 +180,52 @@ struct RenderLoop::Worker {
   bool interactive_full = false;     // ... rendered at full quality
   double shown_scale = 1;            // the scale of the image on screen
   bool shown_interactive = false;
+  // The display interval's clock: since when the loop has worked without waiting for input (the
+  // last interactive frame's publish, or the end of a wait; -1 after anything else), and the
+  // time it took the current view.
+  double busy_since = -1, start_t = 0;
   Frame scratch;                     // refinement chunks (compact frames), reused
   // The scene at a larger sample distance (governed frames at the scale floor), cached.
   std::shared_ptr<const Scene> coarse_source, coarse;
   double coarse_factor = 0;
 
-  Renderer& renderer_for(const RenderOptions& o) {
-    if (!renderer || renderer_threads != o.threads) {
-      renderer = std::make_unique<Renderer>(o.threads);
-      renderer_threads = o.threads;
+  // The redundant voxel layout is built on first use, on one thread, inside the first render
+  // that asks for it: the first view of a volume took 4-5x one render (1.1-1.5 s under load,
+  // bench "first view"). The loop builds it on a thread of its own instead and renders the plain
+  // layout until it is there (the layouts hold the same samples: the same bits).
+  std::thread layout_thread;
+  std::shared_ptr<const PreparedVolume> layout_building;  // the volume being built (or built)
+  std::atomic<bool> layout_done{false};
+
+  ~Worker() {
+    if (layout_thread.joinable()) layout_thread.join();
+  }
+
+  // The layout to render `o.layout` with now.
+  Layout layout_for(const Scene& s, Layout want) {
+    if (want != Layout::redundant || !s.volume) return want;
+    if (layout_building != s.volume) {
+      if (layout_thread.joinable()) layout_thread.join();  // the last volume's (rare: a new volume mid-build)
+      layout_building = s.volume;
+      layout_done = false;
+      layout_thread = std::thread([this, v = s.volume] {
+        if (v->volume().is16) v->redundant16();
+        else v->redundant8();
+        layout_done.store(true, std::memory_order_release);
+      });
     }
-    return *renderer;
+    return layout_done.load(std::memory_order_acquire) ? Layout::redundant : Layout::plain;
+  }
+
+  RenderStats render(const Scene& s, const Camera& c, const RenderOptions& opts, Frame& out, const CancelToken* cancel) {
+    if (loop.render_fn_) return loop.render_fn_(s, c, opts, out, cancel);
+    if (!renderer || renderer_threads != opts.threads) {
+      renderer = std::make_unique<Renderer>(opts.threads);
+      renderer_threads = opts.threads;
+    }
+    RenderOptions o = opts;
+    o.layout = layout_for(s, opts.layout);
+    return renderer->render(s, c, o, out, cancel);
   }
 
   std::shared_ptr<const Scene> scene_at(const std::shared_ptr<const Scene>& s, double factor) {
@@ -204,13 +243,27 @@ struct RenderLoop::Worker {
 
   void interactive(const ViewState& v, uint64_t version, double input_t, uint64_t release_gen);
   // Publishes with the frame's 8-bit copy (the display uploads that).
-  void send(DisplayFrame f, bool final_for_view, uint64_t version) {
+  // Returns the clock time just before publishing.
+  double send(DisplayFrame f, bool final_for_view, uint64_t version) {
     if (f.frame) {
+      const auto t = std::chrono::steady_clock::now();
       std::shared_ptr<Frame8> f8 = pool8.acquire(f.frame->width, f.frame->height);
-      to_rgba8(*f.frame, *f8);
+      // (A small frame on this thread alone: under load the pool's second thread may be
+      // descheduled, and its join then costs more than the copy; measured 2.6 ms for a 263x227
+      // copy at load 9.)
+      to_rgba8(*f.frame, *f8, double(f.frame->width) * f.frame->height >= kPoolMinPixels ? &cpu : nullptr);
       f.frame8 = std::move(f8);
+      f.convert_ms = ms_since(t);
+    }
+    f.start_t_ms = start_t;
+    const double now = loop.now_ms();
+    if (f.pass == Pass::interactive && f.error.empty()) {
+      // What the interval had besides the render (the bench's "frame ms" is the interval).
+      f.overhead_ms = std::max(0.0, now - (busy_since >= 0 ? busy_since : start_t) - f.render_ms);
+      governor.report_overhead(f.overhead_ms);
     }
     loop.publish(std::move(f), final_for_view, version);
+    return now;
   }
   void refine(const ViewState& v, uint64_t version, uint64_t gen, double input_t);
 };
@@ -232,6 +285,7 @@ void RenderLoop::run() {
         }
         if (!has_view_) {
           wake_.wait(lock);
+          w.busy_since = now_ms();
           continue;
         }
         if (interacting_) {
@@ -242,10 +296,12 @@ void RenderLoop::run() {
             continue;
           }
           wake_.wait_for(lock, std::chrono::duration<double, std::milli>(kRestMs - idle));
+          w.busy_since = now_ms();
           continue;
         }
         if (final_version_ != view_version_) break;
         wake_.wait(lock);
+        w.busy_since = now_ms();
       }
       v = view_;
       version = view_version_;
@@ -255,6 +311,7 @@ void RenderLoop::run() {
       interacting = interacting_;
       input_t = last_input_ms_;
     }
+    w.start_t = now_ms();
     if (interacting) {
       w.interactive(v, version, input_t, release_gen);
     } else {
@@ -262,6 +319,7 @@ void RenderLoop::run() {
         w.governor.end_interaction();
         w.governor_interacting = false;
       }
+      w.busy_since = -1;  // a refinement is no part of a display interval of governed frames
       w.refine(v, version, gen, input_t);
     }
   }
@@ -286,6 +344,7 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
   out.step_factor = choice.step_factor;
   out.input_t_ms = input_t;
   out.tag = v.tag;
+  if (governor.model().ready()) out.predicted_ms = governor.model().predict(frame_work(double(w) * h, choice.step_factor));
   try {
     if (!v.scene) throw Error("no scene to render");
     const std::shared_ptr<const Scene> scene = scene_at(v.scene, choice.step_factor);
@@ -300,9 +359,12 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
     const bool full = w == fw && h == fh && choice.step_factor <= 1;
     const CancelToken cancel = full ? CancelToken{&loop.stop_gen_, 0} : CancelToken{&loop.release_gen_, release_gen};
     const auto t = std::chrono::steady_clock::now();
-    out.stats = renderer_for(o).render(*scene, v.camera, o, *frame, &cancel);
+    out.stats = render(*scene, v.camera, o, *frame, &cancel);
     out.render_ms = ms_since(t);
-    if (out.stats.cancelled) return loop.count_cancel();
+    if (out.stats.cancelled) {
+      busy_since = -1;
+      return loop.count_cancel();
+    }
     governor.report(double(w) * h, choice.step_factor, out.render_ms);
     governor_taught = true;
     out.step = scene->tables->step;
@@ -314,7 +376,7 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
   interactive_view = v;
   interactive_full = out.error.empty() && w == fw && h == fh && choice.step_factor <= 1;
   shown_scale = choice.scale, shown_interactive = true;
-  send(std::move(out), false, version);
+  busy_since = send(std::move(out), false, version);
 }
 
 // [SECTION] Progressive refinement
@@ -342,6 +404,9 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
     // image needs none, and takes the 50 ms. Whether it fits: the governed frames' model (at
     // step factor 1 its work is pixels).
     const double chunk_ms = 0.7 * kRefineChunkMs;
+    // The first view (no cost model yet): a coarse grid, then one render of the whole image
+    // (plan_refinement), not re-planned into bands by the grid's time.
+    const bool first_view = !governor.model().ready();
     std::vector<LatticeChunk> plan = plan_refinement(fw, fh, lattice_cost, governor.model(), chunk_ms, kRefineChunkMs);
     // The bands' model, in row_work() units, once the base grid is known (below).
     CostModel bands;
@@ -349,12 +414,11 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
     const auto t_start = std::chrono::steady_clock::now();
     RenderOptions o = v.options;
     o.width = fw, o.height = fh;
-    Renderer& r = renderer_for(o);
     if (plan.size() == 1 && plan[0].stride == 1 && plan[0].row0 == 0 && plan[0].rows == 0) {
       // One render of the whole image, straight into the frame to publish.
       o.lattice_stride = 1, o.lattice_x = o.lattice_y = 0, o.lattice_row0 = o.lattice_rows = 0;
       std::shared_ptr<Frame> frame = pool.acquire(fw, fh);
-      out.stats = r.render(scene, v.camera, o, *frame, &cancel);
+      out.stats = render(scene, v.camera, o, *frame, &cancel);
       const double ms = ms_since(t_start);
       if (out.stats.cancelled) return loop.count_cancel();
       if (!governor_taught) governor.report(double(fw) * fh, 1, ms);
@@ -378,7 +442,7 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       o.lattice_stride = c.stride, o.lattice_x = c.x, o.lattice_y = c.y;
       o.lattice_row0 = c.row0, o.lattice_rows = c.rows;
       const auto t = std::chrono::steady_clock::now();
-      out.stats = r.render(scene, v.camera, o, scratch, &cancel);
+      out.stats = render(scene, v.camera, o, scratch, &cancel);
       const double ms = ms_since(t);
       if (out.stats.cancelled) return loop.count_cancel();
       const double px = double(scratch.width) * scratch.height;
@@ -394,27 +458,31 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       } else {
         lattice_cost.add(px, ms);
       }
-      // Until governed frames have taught the governor, the chunks do (its first interaction
-      // then starts near the budget).
-      if (!governor_taught) governor.report(px, 1, ms);
+      // Until governed frames have taught the governor, the full-resolution chunks do (its
+      // first interaction then starts near the budget). Not a grid's: its scattered rays cost
+      // 3-5x a coherent frame's per pixel.
+      if (!governor_taught && c.stride == 1) governor.report(px, 1, ms);
       image.add(c, scratch);
       if (c.stride > 1 && i == 0 && image.complete_stride() > 0) {
         // The base grid shows where the rays will cost (the object) and where ESS makes them
         // almost free: plan the bands by it.
+        // (The first view keeps its plan: the whole image next.)
         row_work = image.row_work();
-        if (!band_cost.ready()) {
-          // No band measured yet: the governed frames' per-pixel model, spread over the work.
-          double total = 0;
-          for (double rw : row_work) total += rw;
-          const double full_ms = governor.model().predict(double(fw) * fh);
-          if (governor.model().ready() && total > 0)
-            bands.add(total, full_ms), bands.add(total / 4, governor.model().predict(double(fw) * fh / 4));
-        } else {
-          bands = band_cost;
+        if (!first_view) {
+          if (!band_cost.ready()) {
+            // No band measured yet: the governed frames' per-pixel model, spread over the work.
+            double total = 0;
+            for (double rw : row_work) total += rw;
+            const double full_ms = governor.model().predict(double(fw) * fh);
+            if (governor.model().ready() && total > 0)
+              bands.add(total, full_ms), bands.add(total / 4, governor.model().predict(double(fw) * fh / 4));
+          } else {
+            bands = band_cost;
+          }
+          const std::vector<LatticeChunk> b = plan_bands(row_work, 0, bands, chunk_ms);
+          plan.resize(1);
+          plan.insert(plan.end(), b.begin(), b.end());
         }
-        const std::vector<LatticeChunk> b = plan_bands(row_work, 0, bands, chunk_ms);
-        plan.resize(1);
-        plan.insert(plan.end(), b.begin(), b.end());
       }
       const double now = ms_since(t_start);
       out.render_ms = now;
@@ -442,7 +510,7 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       // left would only delay the cancel.
       if (cancel.cancelled()) return loop.count_cancel();
       std::shared_ptr<Frame> shown = pool.acquire(fw, fh);
-      image.compose(*shown);
+      image.compose(*shown, &cpu);
       DisplayFrame f = out;
       f.pass = Pass::refine;
       f.frame = std::move(shown);

@@ -77,6 +77,11 @@ struct DisplayFrame {
   double render_ms = 0;        // rendering this image: the frame, or the refinement so far
   double input_t_ms = -1;      // clock time of the newest input it reflects (-1: none)
   double publish_t_ms = 0;     // clock time it was published
+  // Where the display interval goes (interactive frames; the interaction bench reports them):
+  double start_t_ms = 0;       // clock time the loop took the view it shows
+  double convert_ms = 0;       // making the 8-bit copy (to_rgba8)
+  double overhead_ms = 0;      // the interval's part outside the render, as the governor saw it
+  double predicted_ms = -1;    // the render time the governor's model predicted (-1: no model)
   uint64_t cancelled = 0;      // renders cancelled since the previous published frame
   double cancel_ms = -1;       // ... the last one's latency: input to the render stopping
   uint64_t serial = 0;         // counts published frames
@@ -85,11 +90,16 @@ struct DisplayFrame {
   std::string error;           // set (and the last frame kept) when a render failed
 };
 
+// What the loop renders with: Renderer::render's signature. Tests give a fake (a blocking one
+// makes a frame in flight deterministic); empty: the loop's own Renderer.
+using RenderFn = std::function<RenderStats(const Scene&, const Camera&, const RenderOptions&, Frame&,
+                                           const CancelToken*)>;
+
 class RenderLoop {
  public:
   // on_publish runs on the loop's thread after each published frame (the viewer wakes its
-  // event loop with it).
-  explicit RenderLoop(std::function<void()> on_publish = {});
+  // event loop with it). render: see RenderFn.
+  explicit RenderLoop(std::function<void()> on_publish = {}, RenderFn render = {});
   ~RenderLoop();
   RenderLoop(const RenderLoop&) = delete;
   RenderLoop& operator=(const RenderLoop&) = delete;
@@ -122,6 +132,7 @@ class RenderLoop {
   void count_cancel();
 
   std::function<void()> on_publish_;
+  RenderFn render_fn_;
   const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::atomic<uint64_t> refine_gen_{0};  // bumped by input: cancels refinement
   // Bumped by a release, set_view and shutdown: cancels a governed frame in flight (one at
