@@ -361,7 +361,12 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
     {  // orbit: 180 degrees in 2 s, events at 120 Hz, then release
       std::vector<ViewState> views;
       // The volume opened (the model taught by its first view).
+      const double opened = loop.now_ms();
       const auto [first_ms, first_images] = begin_scenario(loop, rec, make_view(c, p, base.scene, 0, 0));
+      // The orbit measures the volume ready: its redundant layout built (the loop builds it on a
+      // thread of its own while the first view renders the plain one).
+      for (int i = 0; i < 240000 && loop.preparing(); ++i) std::this_thread::sleep_for(std::chrono::microseconds(500));
+      const double layout_ms = loop.now_ms() - opened;
       const double begin = loop.now_ms();
       const double release = drive(loop, c.orbit_s, c.event_hz, [&](int k, int n) {
         return make_view(c, p, base.scene, c.orbit_deg * k / n, 0);
@@ -369,7 +374,7 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       loop.wait_final(120);
       InteractiveResult r = result("orbit");
       analyse(c, renderer, rec.take(), views, begin, release, r);
-      if (first_ms >= 0) r.first_view_ms = first_ms, r.first_view_images = first_images;
+      if (first_ms >= 0) r.first_view_ms = first_ms, r.first_view_images = first_images, r.layout_ms = layout_ms;
       results.push_back(r);
       logf(c, format_interactive_text({r}));
     }
@@ -486,7 +491,7 @@ std::string format_interactive_text(const std::vector<InteractiveResult>& rs) {
   for (const InteractiveResult& r : rs)
     if (r.first_view_ms)
       o << "first view of " << r.volume << " (" << r.tf << "): final image " << f(r.first_view_ms) << " ms after opening, "
-        << r.first_view_images << " image(s) shown\n";
+        << r.first_view_images << " image(s) shown; ready (layout built) after " << f(r.layout_ms) << " ms\n";
   o << "size " << (rs.empty() ? 0 : rs[0].size[0]) << "x" << (rs.empty() ? 0 : rs[0].size[1])
     << "; fps and frame times are display intervals of the governed frames during the interaction\n";
   return o.str();

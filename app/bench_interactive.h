@@ -61,6 +61,7 @@ struct InteractiveResult {
   // image, and the images shown on the way (text output only).
   std::optional<double> first_view_ms;
   int first_view_images = 0;
+  std::optional<double> layout_ms;  // ... and to its redundant layout built (the orbit starts then)
   int frames = 0;       // interactive frames shown
   double step_max = 1;  // the largest sample-distance factor the governor used
   double full_ms = 0;   // one full render of the final view, by the loop's renderer, for scale

@@ -208,10 +208,12 @@ struct RenderLoop::Worker {
       if (layout_thread.joinable()) layout_thread.join();  // the last volume's (rare: a new volume mid-build)
       layout_building = s.volume;
       layout_done = false;
+      loop.preparing_ = true;
       layout_thread = std::thread([this, v = s.volume] {
         if (v->volume().is16) v->redundant16();
         else v->redundant8();
         layout_done.store(true, std::memory_order_release);
+        loop.preparing_ = false;
       });
     }
     return layout_done.load(std::memory_order_acquire) ? Layout::redundant : Layout::plain;

@@ -11,7 +11,8 @@
 //   simply takes the newest state. A release (or set_view) does: the frame in flight shows an
 //   older view, and refinement of the released one starts at once instead of a frame later.
 // - When the interaction ends (an `end` event, or no move for kRestMs), and after a change made
-//   without an interaction (set_view): progressive refinement (refinement.h). One render of the
+//   without an interaction (set_view): progressive refinement (refinement.h). The first view
+//   (no cost model yet): a stride-8 grid, then one render of the whole image. One render of the
 //   full-quality image when the cost model says it fits a chunk; else a stride-4 grid, then the
 //   full-resolution image in bands of rows, chunked by the cost model so that a new image can
 //   appear at least every kRefineChunkMs, the missing pixels interpolated. The last image (pass
@@ -24,7 +25,9 @@
 //   quality and a frame of the final view is final at once.
 //
 // Threads: every public member may be called from any one thread (the UI thread); the loop
-// renders on its own thread with the renderer's worker pool. Published frames are shared and
+// renders on its own thread with the renderer's worker pool (composing and converting images
+// over a small pool of its own), and builds a new volume's redundant layout on one more thread
+// while its first frames render the plain one. Published frames are shared and
 // const; the loop reuses its frame buffers only after every reader has dropped them.
 #pragma once
 
@@ -124,6 +127,8 @@ class RenderLoop {
   // Blocks until the newest view's final image is published; false on timeout.
   bool wait_final(double timeout_s) const;
   uint64_t cancelled_count() const { return cancelled_.load(); }
+  // True while the loop builds a volume's redundant layout (its frames render the plain one).
+  bool preparing() const { return preparing_.load(); }
 
  private:
   struct Worker;  // the loop thread's state (render_loop.cpp)
@@ -140,6 +145,7 @@ class RenderLoop {
   std::atomic<uint64_t> release_gen_{0};
   std::atomic<uint64_t> stop_gen_{0};
   std::atomic<uint64_t> cancelled_{0};
+  std::atomic<bool> preparing_{false};
   mutable std::mutex mutex_;
   mutable std::condition_variable wake_, done_;
   // Under mutex_:
