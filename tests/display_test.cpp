@@ -166,3 +166,103 @@ TEST(Frame8, ToRgba8RoundsAndClamps) {
   const uint8_t want[8] = {0, 255, 128, 0, 0, 255, 0, 255};
   for (int i = 0; i < 8; ++i) EXPECT_EQ(out.rgba[size_t(i)], want[i]) << i << ": " << v[i];
 }
+
+// The viewer's path (show_view): composited and magnified on the CPU (compose_view).
+TEST(ComposeView, BilinearAsGlLinearWithEdgeClampKnownValues) {
+  // Two texels across (opaque red 200, transparent) over blue, magnified to four pixels. GL's
+  // sample points are u = (x + 0.5) * 2 / 4 - 0.5 = -0.25, 0.25, 0.75, 1.25 texels: clamped,
+  // 1/4 and 3/4 of the way, clamped. The transparent texel composites to the background (255).
+  ui::Frame8 f;
+  f.reshape(2, 1);
+  const uint8_t px[8] = {200, 0, 0, 255, 0, 0, 0, 0};
+  std::copy(px, px + 8, f.rgba.begin());
+  ui::Frame8 out;
+  std::vector<uint8_t> scratch;
+  ui::compose_view(f, {0, 0, 1}, 4, 1, out, scratch);
+  ASSERT_EQ(out.width, 4);
+  ASSERT_EQ(out.height, 1);
+  // (200 * 192 + 128) >> 8 = 150, (255 * 64 + 128) >> 8 = 64, and the mirror.
+  const uint8_t want[4][4] = {{200, 0, 0, 255}, {150, 0, 64, 255}, {50, 0, 191, 255}, {0, 0, 255, 255}};
+  for (int x = 0; x < 4; ++x)
+    for (int c = 0; c < 4; ++c) EXPECT_EQ(out.rgba[size_t(x * 4 + c)], want[x][c]) << "x " << x << " channel " << c;
+  // Vertically the same filter: one row to three, the middle row exactly the source.
+  f.reshape(1, 2);
+  const uint8_t col[8] = {0, 100, 0, 255, 0, 0, 0, 255};
+  std::copy(col, col + 8, f.rgba.begin());
+  ui::compose_view(f, {0, 0, 0}, 1, 4, out, scratch);
+  EXPECT_EQ(out.rgba[1], 100);
+  EXPECT_EQ(out.rgba[4 + 1], 75);  // (100 * 192 + 128) >> 8
+  EXPECT_EQ(out.rgba[8 + 1], 25);
+  EXPECT_EQ(out.rgba[12 + 1], 0);
+}
+
+TEST_F(OsMesa, ShowViewMatchesTheGpuCompositeMagnifiedByGlLinear) {
+  // What the viewer showed before: the GPU composite at the frame's size, magnified by GL's
+  // bilinear filter (here a linear blit to the view's size, 2.5x, not a whole ratio). The CPU
+  // path must give the same image within 2/255 (measured: 1/255; both round the composite, and
+  // the CPU rounds each of its two filter passes to 8 bits).
+  auto pv = std::make_shared<PreparedVolume>(make_builtin("nested-spheres"));
+  Scene scene = make_scene(pv, default_tf(pv->volume()), Method::preint, 0.5, std::nullopt);
+  OrbitParams orbit;
+  orbit.azimuth_deg = 40, orbit.elevation_deg = 15, orbit.pan_y = 0.1;
+  RenderOptions o;
+  o.width = 40, o.height = 28;
+  Frame f;
+  render_frame(scene, orbit_camera(orbit, pv->volume().bounding_radius()), o, f);
+  ui::Frame8 f8;
+  ui::to_rgba8(f, f8);
+  const std::array<float, 3> bg{0.6f, 0.3f, 0.1f};
+  const int vw = 100, vh = 70;
+
+  ui::FrameDisplay gpu;
+  ASSERT_EQ(gpu.init(), "");
+  gpu.show(f8, bg);
+  GLuint fb[2] = {}, big = 0;
+  gl::GenFramebuffers(2, fb);
+  gl::GenTextures(1, &big);
+  gl::BindTexture(GL_TEXTURE_2D, big);
+  gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, vw, vh, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, fb[1]);
+  gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, big, 0);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, fb[0]);
+  gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, gpu.texture(), 0);
+  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, fb[0]);
+  gl::BindFramebuffer(GL_DRAW_FRAMEBUFFER, fb[1]);
+  gl::BlitFramebuffer(0, 0, o.width, o.height, 0, 0, vw, vh, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  std::vector<uint8_t> want(size_t(vw) * vh * 4);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, fb[1]);
+  gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl::ReadPixels(0, 0, vw, vh, GL_RGBA, GL_UNSIGNED_BYTE, want.data());
+  gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+
+  ui::FrameDisplay cpu;
+  ASSERT_EQ(cpu.init(), "");
+  cpu.show_view(f8, bg, vw, vh);
+  ASSERT_EQ(cpu.width(), vw);
+  ASSERT_EQ(cpu.height(), vh);
+  const auto got = cpu.read_back();
+  int worst = 0, varied = 0;
+  for (size_t i = 0; i < size_t(vw) * vh; ++i) {
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(got[i * 4 + c]) - int(want[i * 4 + c])));
+    varied += i > 0 && std::abs(int(want[i * 4]) - int(want[(i - 1) * 4])) > 8;
+  }
+  if (worst > 2) {
+    Image8 expected{vw, vh, 3, {}};
+    for (size_t i = 0; i < size_t(vw) * vh; ++i)
+      for (int c = 0; c < 3; ++c) expected.pixels.push_back(want[i * 4 + c]);
+    save_failure("display_show_view", expected, got, vw, vh);
+  }
+  EXPECT_LE(worst, 2) << "max channel difference in 1/255 steps";
+  EXPECT_GT(varied, 50);  // an image with edges, not a flat colour
+
+  // One texel per pixel: the composite alone, as the 8-bit GPU path (within 2/255 of the CPU's).
+  cpu.show_view(f8, bg, o.width, o.height);
+  const auto one = cpu.read_back();
+  const Image8 expected = to_8bit(composite(f, bg));
+  worst = 0;
+  for (size_t i = 0; i < size_t(o.width) * o.height; ++i)
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(one[i * 4 + c]) - int(expected.pixels[i * 3 + c])));
+  EXPECT_LE(worst, 2);
+  gl::DeleteFramebuffers(2, fb);
+  gl::DeleteTextures(1, &big);
+}

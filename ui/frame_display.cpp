@@ -1,5 +1,9 @@
 #include "frame_display.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
 #include "shaders_embedded.h"
 
 namespace tauview::ui {
@@ -22,7 +26,76 @@ GLuint compile(GLenum type, const char* src, std::string& log) {
   return s;
 }
 
+// One output coordinate's two source texels and the weight of the second, in 1/256.
+struct Tap {
+  int i0, i1;
+  uint16_t w;
+};
+
+std::vector<Tap> taps(int n_in, int n_out) {
+  std::vector<Tap> t(static_cast<size_t>(n_out));
+  for (int o = 0; o < n_out; ++o) {
+    const double u = (o + 0.5) * n_in / n_out - 0.5;
+    const double f = std::floor(u);
+    const int i = int(f);
+    t[size_t(o)] = {std::clamp(i, 0, n_in - 1), std::clamp(i + 1, 0, n_in - 1), uint16_t(std::lround((u - f) * 256))};
+    if (t[size_t(o)].w == 256) t[size_t(o)] = {t[size_t(o)].i1, t[size_t(o)].i1, 0};
+  }
+  return t;
+}
+
 }  // namespace
+
+void compose_view(const Frame8& frame, std::array<float, 3> bg, int out_w, int out_h, Frame8& out,
+                  std::vector<uint8_t>& scratch) {
+  const int w = frame.width, h = frame.height;
+  out.reshape(out_w, out_h);
+  if (w <= 0 || h <= 0 || out_w <= 0 || out_h <= 0) return;
+  // The background's share of a pixel of opacity a is (255 - a) bg, here in 1/256 steps of
+  // bg (at most half a step of error): 16-bit integer arithmetic the compiler vectorises.
+  uint16_t bq[3];
+  for (int c = 0; c < 3; ++c) bq[c] = uint16_t(std::lround(std::clamp(double(bg[size_t(c)]), 0.0, 1.0) * 256));
+  auto composite = [&bq](const uint8_t* src, uint8_t* dst, size_t n) {
+    // Whole pixels as little-endian uint32 (R in the low byte; x86, the project's only target).
+    for (size_t i = 0; i < n; ++i) {
+      uint32_t p;
+      std::memcpy(&p, src + 4 * i, 4);
+      const uint32_t inv = 255 - (p >> 24);
+      const uint32_t r = std::min<uint32_t>(255, (p & 255) + ((inv * bq[0] + 128) >> 8));
+      const uint32_t g = std::min<uint32_t>(255, ((p >> 8) & 255) + ((inv * bq[1] + 128) >> 8));
+      const uint32_t b = std::min<uint32_t>(255, ((p >> 16) & 255) + ((inv * bq[2] + 128) >> 8));
+      const uint32_t q = r | g << 8 | b << 16 | 0xff000000u;
+      std::memcpy(dst + 4 * i, &q, 4);
+    }
+  };
+  if (w == out_w && h == out_h) {  // one texel per pixel: the composite alone
+    composite(frame.rgba.data(), out.rgba.data(), size_t(w) * h);
+    return;
+  }
+  // Separable: every source row composited and filtered across to out_w (rounded to 8 bits),
+  // then each output row is a blend of two of those rows.
+  const std::vector<Tap> tx = taps(w, out_w), ty = taps(h, out_h);
+  const size_t row = size_t(out_w) * 4;
+  scratch.resize(row * size_t(h) + size_t(w) * 4);
+  uint8_t* src_row = &scratch[row * size_t(h)];
+  for (int y = 0; y < h; ++y) {
+    composite(&frame.rgba[size_t(y) * w * 4], src_row, size_t(w));
+    uint8_t* d = &scratch[row * size_t(y)];
+    for (int x = 0; x < out_w; ++x) {
+      const Tap& t = tx[size_t(x)];
+      const uint8_t *p0 = &src_row[size_t(t.i0) * 4], *p1 = &src_row[size_t(t.i1) * 4];
+      for (int c = 0; c < 4; ++c) d[x * 4 + c] = uint8_t((p0[c] * (256u - t.w) + p1[c] * t.w + 128u) >> 8);
+    }
+  }
+  for (int y = 0; y < out_h; ++y) {
+    const Tap& t = ty[size_t(y)];
+    const uint8_t* __restrict r0 = &scratch[row * size_t(t.i0)];
+    const uint8_t* __restrict r1 = &scratch[row * size_t(t.i1)];
+    const uint16_t w1 = t.w, w0 = uint16_t(256 - t.w);
+    uint8_t* __restrict d = &out.rgba[row * size_t(y)];
+    for (size_t i = 0; i < row; ++i) d[i] = uint8_t((uint16_t(r0[i] * w0) + uint16_t(r1[i] * w1) + 128u) >> 8);
+  }
+}
 
 FrameDisplay::~FrameDisplay() {
   // Only when GL was loaded (a display that never saw a context owns nothing).
@@ -59,25 +132,33 @@ std::string FrameDisplay::init() {
 }
 
 void FrameDisplay::resize(int w, int h, bool bytes) {
-  if (w == width_ && h == height_ && source_ && bytes == source_bytes_) return;
-  if (!source_) gl::GenTextures(1, &source_);
+  if (!(source_ && w == source_w_ && h == source_h_ && bytes == source_bytes_)) {
+    if (!source_) gl::GenTextures(1, &source_);
+    gl::BindTexture(GL_TEXTURE_2D, source_);
+    if (bytes) gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    else gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+    source_bytes_ = bytes, source_w_ = w, source_h_ = h;
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
+  resize_target(w, h);
+}
+
+void FrameDisplay::resize_target(int w, int h) {
+  if (w == width_ && h == height_ && target_) return;
   if (!target_) gl::GenTextures(1, &target_);
   if (!fbo_) gl::GenFramebuffers(1, &fbo_);
-  gl::BindTexture(GL_TEXTURE_2D, source_);
-  if (bytes) gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  else gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
-  source_bytes_ = bytes;
-  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  GLint prev_tex = 0, prev_fbo = 0;
+  gl::GetIntegerv(GL_TEXTURE_BINDING_2D, &prev_tex);
   gl::BindTexture(GL_TEXTURE_2D, target_);
   gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  // Linear: a reduced frame (while dragging) is magnified smoothly by ImGui::Image.
-  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  smooth_ = true;
+  // Linear by default: a reduced frame (while dragging) is magnified smoothly by ImGui::Image.
+  const GLint f = smooth_ ? GL_LINEAR : GL_NEAREST;
+  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, f);
+  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, f);
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  GLint prev_fbo = 0;
+  gl::BindTexture(GL_TEXTURE_2D, GLuint(prev_tex));
   gl::GetIntegerv(GL_FRAMEBUFFER_BINDING, &prev_fbo);
   gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
   gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target_, 0);
@@ -85,8 +166,23 @@ void FrameDisplay::resize(int w, int h, bool bytes) {
   width_ = w, height_ = h;
 }
 
+void FrameDisplay::show_view(const Frame8& frame, std::array<float, 3> bg, int out_w, int out_h) {
+  if (frame.width <= 0 || frame.height <= 0 || out_w <= 0 || out_h <= 0) return;
+  compose_view(frame, bg, out_w, out_h, view_, rows_);
+  resize_target(out_w, out_h);
+  GLint prev_tex = 0;
+  gl::GetIntegerv(GL_TEXTURE_BINDING_2D, &prev_tex);
+  gl::BindTexture(GL_TEXTURE_2D, target_);
+  gl::PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  gl::PixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  gl::TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, out_w, out_h, GL_RGBA, GL_UNSIGNED_BYTE, view_.rgba.data());
+  gl::BindTexture(GL_TEXTURE_2D, GLuint(prev_tex));
+}
+
 void FrameDisplay::set_smooth(bool smooth) {
-  if (!target_ || smooth == smooth_) return;
+  if (smooth == smooth_) return;
+  smooth_ = smooth;
+  if (!target_) return;
   GLint prev_tex = 0;
   gl::GetIntegerv(GL_TEXTURE_BINDING_2D, &prev_tex);
   gl::BindTexture(GL_TEXTURE_2D, target_);
@@ -94,7 +190,6 @@ void FrameDisplay::set_smooth(bool smooth) {
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, f);
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, f);
   gl::BindTexture(GL_TEXTURE_2D, GLuint(prev_tex));
-  smooth_ = smooth;
 }
 
 void FrameDisplay::show(const Frame& frame, std::array<float, 3> bg) {

@@ -338,11 +338,14 @@ void ViewerWindow::frame() {
   c.update();
   const bool display_changed = c.take_display_change();
   if (display_changed) {
-    if (c.shown().frame8) display_->show(*c.shown().frame8, c.background());
+    // The 8-bit frame is composited and magnified to the view's size on the CPU: under llvmpipe
+    // that costs less than the GPU composite and a bilinear quad over the whole view did
+    // (docs/viewer.md, "The UI cost"). The float frame (no 8-bit copy) takes the GPU path.
+    if (c.shown().frame8) display_->show_view(*c.shown().frame8, c.background(), c.view_width(), c.view_height());
     else display_->show(*c.shown().frame, c.background());
     // One texel per pixel needs no filtering (llvmpipe's cheapest path); a reduced frame is
     // magnified smoothly.
-    display_->set_smooth(c.shown().frame->width != c.view_width() || c.shown().frame->height != c.view_height());
+    display_->set_smooth(display_->width() != c.view_width() || display_->height() != c.view_height());
   }
 
   ImGui::Render();
