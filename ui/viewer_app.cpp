@@ -308,6 +308,8 @@ void ViewerWindow::frame() {
   const float body_h = std::max(1.0f, vp->Size.y - menu_h - status_h);
   const float view_w = std::max(1.0f, vp->Size.x - layout_.panel_width - split_w);
   const ImTextureID texture = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(display_->texture()));
+  // draw_view covers the whole view with the opaque image (blending off) when it has a frame.
+  const bool view_opaque = display_->texture() && c.shown().frame;
   draw_view(c, panels_, ImVec2(vp->Pos.x, vp->Pos.y + menu_h), ImVec2(view_w, body_h), texture,
             [](const ImDrawList*, const ImDrawCmd*) { gl::Disable(GL_BLEND); });
 
@@ -362,7 +364,7 @@ void ViewerWindow::frame() {
   glfwGetFramebufferSize(window_, &fbw, &fbh);
   // Only the view and the lists that changed are rasterised (window_composer.h): a new
   // rendered frame during a drag no longer redraws the side panel.
-  composer_->draw(*ImGui::GetDrawData(), "##view", c.background(), fbw, fbh);
+  composer_->draw(*ImGui::GetDrawData(), "##view", view_opaque, c.background(), fbw, fbh);
 
   // Window screenshots read the back buffer now, before the swap.
   if (std::string path = c.take_window_shot(); !path.empty()) {

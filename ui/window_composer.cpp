@@ -83,8 +83,8 @@ void WindowComposer::draw_whole(ImDrawData& dd, std::array<float, 3> bg, int fb_
   ImGui_ImplOpenGL3_RenderDrawData(&dd);
 }
 
-WindowComposer::Result WindowComposer::draw(ImDrawData& dd, const char* view_owner, std::array<float, 3> bg,
-                                            int fb_w, int fb_h) {
+WindowComposer::Result WindowComposer::draw(ImDrawData& dd, const char* view_owner, bool view_opaque,
+                                            std::array<float, 3> bg, int fb_w, int fb_h) {
   Result res;
   GLint out_fbo = 0;
   gl::GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &out_fbo);
@@ -116,10 +116,17 @@ WindowComposer::Result WindowComposer::draw(ImDrawData& dd, const char* view_own
   }
   tracker_.commit();
 
-  // The window: the cache around the view, then the view's box cleared and its list drawn.
+  // The window: the cache around the view, then the view's list, over a clear only when the
+  // view's list does not cover its box (llvmpipe clears a whole window by tiles, cheaply, but a
+  // scissored clear of the view's box is a 2-3 ms fill).
+  gl::BindFramebuffer(GL_FRAMEBUFFER, GLuint(out_fbo));
+  gl::Disable(GL_SCISSOR_TEST);
+  if (!view_opaque) {
+    gl::ClearColor(bg[0], bg[1], bg[2], 1);
+    gl::Clear(GL_COLOR_BUFFER_BIT);
+  }
   gl::BindFramebuffer(GL_READ_FRAMEBUFFER, cache_.fbo);
   gl::BindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(out_fbo));
-  gl::Disable(GL_SCISSOR_TEST);
   const PxRect& v = plan.view;
   const PxRect strips[4] = {{0, 0, fb_w, v.y0}, {0, v.y1, fb_w, fb_h}, {0, v.y0, v.x0, v.y1}, {v.x1, v.y0, fb_w, v.y1}};
   for (const PxRect& s : strips) {
@@ -128,7 +135,6 @@ WindowComposer::Result WindowComposer::draw(ImDrawData& dd, const char* view_own
                         GL_NEAREST);
   }
   gl::BindFramebuffer(GL_FRAMEBUFFER, GLuint(out_fbo));
-  clear_box(v, bg, fb_h);
   ImGui_ImplOpenGL3_RenderDrawData(view.get());
   res.composed = true;
   if (self_check_) check_against(dd, bg, plan.view, GLuint(out_fbo), fb_w, fb_h);

@@ -27,8 +27,11 @@ class WindowComposer {
     long cache_px = 0;      // pixels of the cache redrawn this frame
   };
   // Draws `dd` (ImGui::GetDrawData() after ImGui::Render()) into the bound draw framebuffer
-  // of fb_w x fb_h pixels over `background`.
-  Result draw(ImDrawData& dd, const char* view_owner, std::array<float, 3> background, int fb_w, int fb_h);
+  // of fb_w x fb_h pixels over `background`. `view_owner` names the view's window; with
+  // `view_opaque` its list begins with opaque pixels over all of its box (the rendered image,
+  // drawn without blending), so the box needs no clear (a wrong promise fails the self-check).
+  Result draw(ImDrawData& dd, const char* view_owner, bool view_opaque, std::array<float, 3> background, int fb_w,
+              int fb_h);
   // Off: every frame is drawn whole (the cache is dropped).
   void set_enabled(bool on);
 
