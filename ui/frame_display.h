@@ -4,8 +4,8 @@
 // the background. The viewer shows the target with ImGui::Image; tests read it back.
 // The viewer's path is show_view(): the 8-bit frame composited and magnified to the view's size
 // on the CPU (compose_view) and uploaded as the target, which ImGui then draws one texel per
-// pixel. Under llvmpipe (no GPU) that is 1-2 ms of CPU less per frame than the GPU composite and a
-// bilinear magnification over the whole view (docs/viewer.md, "The UI cost").
+// pixel. Under llvmpipe (no GPU) that costs the UI thread less CPU than the GPU composite and a
+// bilinear quad over the whole view did (docs/viewer.md, "The UI cost").
 // Needs a current GL 3.3 core context and gl::load() done (compose_view needs neither).
 #pragma once
 
