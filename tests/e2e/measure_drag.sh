@@ -5,7 +5,7 @@
 # xdotool (240 moves at ~120 Hz), releases, and waits 3 s. Prints, from --frame-log and
 # /proc/PID/task/*/stat: the governed frames' display interval (median, p95), render time, scale
 # and input-to-display latency; the frames after the release; and the CPU time of each of the
-# viewer's threads during the drag (the UI thread is the process's main thread).
+# viewer's threads during the drag (the UI thread is the process's main thread) and of Xvfb.
 #   usage: tests/e2e/measure_drag.sh TAUVIEW [VOLUME] [OUTDIR]
 set -u
 TAUVIEW=$(readlink -f "$1")
@@ -24,7 +24,10 @@ trap 'kill $viewer $xvfb 2> /dev/null' EXIT
 wid=$(timeout 60 xdotool search --sync --name '^tauview' | head -n1)
 for _ in $(seq 300); do case "$(xdotool getwindowname "$wid")" in "tauview — "*) break ;; esac; sleep 0.2; done
 sleep 5  # the first final image
-cpu() { for t in /proc/$viewer/task/*; do echo "$(basename "$t") $(awk '{print $14 + $15}' "$t/stat")"; done; }
+cpu() {
+  for t in /proc/$viewer/task/*; do echo "$(basename "$t") $(awk '{print $14 + $15}' "$t/stat")"; done
+  echo "xvfb $(awk '{print $14 + $15}' /proc/$xvfb/stat)"  # the X server copies each swapped image
+}
 cpu > cpu_before.txt
 moves="mousemove 300 400 mousedown 1"
 for i in $(seq 240); do moves="$moves mousemove $((300 + i)) $((400 + i % 3)) sleep 0.0083"; done
@@ -54,9 +57,11 @@ for r in [r for r in rows if r["pass"] != "interactive" and num(r["t_ms"]) > las
     print("  after the last governed frame: %-7s +%6.1f ms (render %.1f ms)" % (r["pass"], num(r["t_ms"]) - last, num(r["render_ms"])))
 load = lambda n: dict((k, int(v)) for k, v in (l.split() for l in open(n)))
 a, b = load("cpu_before.txt"), load("cpu_drag.txt")
-for tid in sorted(b, key=int):
+for tid in sorted((t for t in b if t != "xvfb"), key=int):
     ms = (b[tid] - a.get(tid, 0)) * 1000 / hz
     if ms > 0:
         print("  CPU during the drag, thread %s%s: %.0f ms (%.1f ms per governed frame)" % (
             tid, " (UI)" if tid == pid else "", ms, ms / max(1, len(gov))))
+ms = (b["xvfb"] - a["xvfb"]) * 1000 / hz
+print("  CPU during the drag, Xvfb (the X server): %.0f ms (%.1f ms per governed frame)" % (ms, ms / max(1, len(gov))))
 PY
