@@ -308,6 +308,8 @@ void ViewerWindow::frame() {
   const float body_h = std::max(1.0f, vp->Size.y - menu_h - status_h);
   const float view_w = std::max(1.0f, vp->Size.x - layout_.panel_width - split_w);
   const ImTextureID texture = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(display_->texture()));
+  // draw_view covers the whole view with the opaque image (blending off) when it has a frame.
+  const bool view_opaque = display_->texture() && c.shown().frame;
   draw_view(c, panels_, ImVec2(vp->Pos.x, vp->Pos.y + menu_h), ImVec2(view_w, body_h), texture,
             [](const ImDrawList*, const ImDrawCmd*) { gl::Disable(GL_BLEND); });
 
@@ -338,11 +340,14 @@ void ViewerWindow::frame() {
   c.update();
   const bool display_changed = c.take_display_change();
   if (display_changed) {
-    if (c.shown().frame8) display_->show(*c.shown().frame8, c.background());
+    // The 8-bit frame is composited and magnified to the view's size on the CPU: under llvmpipe
+    // that costs less than the GPU composite and a bilinear quad over the whole view did
+    // (docs/viewer.md, "The UI cost"). The float frame (no 8-bit copy) takes the GPU path.
+    if (c.shown().frame8) display_->show_view(*c.shown().frame8, c.background(), c.view_width(), c.view_height());
     else display_->show(*c.shown().frame, c.background());
     // One texel per pixel needs no filtering (llvmpipe's cheapest path); a reduced frame is
     // magnified smoothly.
-    display_->set_smooth(c.shown().frame->width != c.view_width() || c.shown().frame->height != c.view_height());
+    display_->set_smooth(display_->width() != c.view_width() || display_->height() != c.view_height());
   }
 
   ImGui::Render();
@@ -359,7 +364,7 @@ void ViewerWindow::frame() {
   glfwGetFramebufferSize(window_, &fbw, &fbh);
   // Only the view and the lists that changed are rasterised (window_composer.h): a new
   // rendered frame during a drag no longer redraws the side panel.
-  composer_->draw(*ImGui::GetDrawData(), "##view", c.background(), fbw, fbh);
+  composer_->draw(*ImGui::GetDrawData(), "##view", view_opaque, c.background(), fbw, fbh);
 
   // Window screenshots read the back buffer now, before the swap.
   if (std::string path = c.take_window_shot(); !path.empty()) {
