@@ -27,9 +27,10 @@ if(TAUVIEW_WERROR)
 endif()
 
 if(NOT TAUVIEW_SANITIZER STREQUAL "")
-  # GCC 12's -Wmaybe-uninitialized misfires on the sanitizers' instrumented code (in libstdc++'s
-  # <regex> and std::function here): the Release build keeps the warning.
-  target_compile_options(tauview_warnings INTERFACE -Wno-maybe-uninitialized)
+  # GCC 12's -Wmaybe-uninitialized, -Wstringop-overflow and -Warray-bounds misfire on the
+  # sanitizers' instrumented code (in libstdc++'s <regex>, std::function and vector::resize's
+  # memset, the latter two in image_io_test at -O1): the Release build keeps these warnings.
+  target_compile_options(tauview_warnings INTERFACE -Wno-maybe-uninitialized -Wno-stringop-overflow -Wno-array-bounds)
   # CI time (README, "CI"): the sanitizer trees compile at -O1 with line tables only (-g1), about
   # half the compile time of RelWithDebInfo's -O2 -g; symbolised stack traces keep file:line,
   # only the local variables are gone from the debugger. These come after
