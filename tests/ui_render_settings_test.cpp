@@ -28,13 +28,13 @@ TfEditorModel editor(const TransferFunction& tf) {
   return m;
 }
 
-// Renders the panel's settings as the viewer does: snapshot, request, render thread.
-PublishedFrame render(const SceneParams& panel, const RenderOptions& options,
-                      const TfEditorModel& tf, RenderSize size = {40, 40}) {
+// Renders the panel's settings as the viewer does: the scene and the request derived from them,
+// the render thread.
+PublishedFrame render(const Settings& panel, const TfEditorModel& tf, RenderSize size = {40, 40}) {
   const SceneParams p = scene_params_for(panel, tf);
   const BuiltScene b = build_scene(spheres(), tf.to_tf(), p);
   RenderThread rt;
-  rt.submit(make_render_request(b.scene, p.method, options, size, camera(), 1));
+  rt.submit(make_render_request(b.scene, p.method, render_options_for(panel), size, camera(), 1));
   EXPECT_TRUE(rt.wait_idle(120));
   PublishedFrame f = rt.latest();
   EXPECT_TRUE(f.frame);
@@ -42,17 +42,17 @@ PublishedFrame render(const SceneParams& panel, const RenderOptions& options,
   return f;
 }
 
-RenderOptions fast_options() {
-  RenderOptions o;
-  o.threads = 2;
-  o.isa = Isa::scalar;
-  return o;
+Settings fast_settings() {
+  Settings s;
+  s.engine.threads = 2;
+  s.engine.isa = Isa::scalar;
+  return s;
 }
 
 }  // namespace
 
 TEST(RenderSettings, ControlsMapToTheirState) {
-  RenderOptions o;
+  EngineSettings o;
   set_early_termination(o, false);
   EXPECT_EQ(o.ert, 0.0f);
   EXPECT_FALSE(early_termination(o));
@@ -60,8 +60,9 @@ TEST(RenderSettings, ControlsMapToTheirState) {
   EXPECT_EQ(o.ert, kErtOn);
   EXPECT_TRUE(early_termination(o));
   EXPECT_EQ(kErtOn, RenderOptions{}.ert);  // on means the renderer's default
+  EXPECT_EQ(kErtOn, EngineSettings{}.ert);
 
-  SceneParams p;
+  SceneSettings p;
   set_sample_distance(p, 0.25);
   EXPECT_EQ(p.step, 0.25);
   set_sample_distance(p, 0.001);
@@ -93,11 +94,13 @@ TEST(RenderSettings, EverySettingReachesTheSceneAndTheRequest) {
   ASSERT_TRUE(m.set_window({10, 200}));
   set_threshold_enabled(m, true);  // 10 + 0.1 * 190 = 29
 
-  SceneParams panel;
-  panel.method = Method::standard;
-  set_sample_distance(panel, 0.25);
-  panel.table_size = 1024;
+  Settings panel;
+  panel.scene.method = Method::standard;
+  set_sample_distance(panel.scene, 0.25);
+  panel.scene.table_size = 1024;
+  panel.scene.threshold = 100.0;  // the editor's threshold and window win
   const SceneParams p = scene_params_for(panel, m);
+  EXPECT_FALSE(p.shade);
   EXPECT_EQ(p.method, Method::standard);
   EXPECT_EQ(p.step, 0.25);
   EXPECT_EQ(p.table_size, 1024);
@@ -114,11 +117,11 @@ TEST(RenderSettings, EverySettingReachesTheSceneAndTheRequest) {
   EXPECT_DOUBLE_EQ(b.scene->threshold.value_or(-1), 29.0);
   EXPECT_GT(b.scene->tables->threshold_coord, 0.0f);
 
-  RenderOptions o;
-  set_early_termination(o, false);
-  o.ess = false;
-  o.threads = 1;
-  o.isa = Isa::scalar;
+  set_early_termination(panel.engine, false);
+  panel.engine.ess = false;
+  panel.engine.threads = 1;
+  panel.engine.isa = Isa::scalar;
+  RenderOptions o = render_options_for(panel);
   o.method = Method::preint_full;  // the request takes the scene's method, not this
   const RenderSize size = render_size(200, 100, resolution_from_percent(50));
   const Camera cam = camera();
@@ -136,11 +139,11 @@ TEST(RenderSettings, EverySettingReachesTheSceneAndTheRequest) {
   EXPECT_EQ(r.camera.position.z, cam.position.z);
 
   // The other way round for the toggles.
-  set_early_termination(o, true);
-  o.ess = true;
-  o.threads = 2;
+  set_early_termination(panel.engine, true);
+  panel.engine.ess = true;
+  panel.engine.threads = 2;
   const RenderRequest r2 =
-      make_render_request(b.scene, Method::preint, o, {64, 32}, cam, 43);
+      make_render_request(b.scene, Method::preint, render_options_for(panel), {64, 32}, cam, 43);
   EXPECT_EQ(r2.options.ert, kErtOn);
   EXPECT_TRUE(r2.options.ess);
   EXPECT_EQ(r2.options.threads, 2);
@@ -151,63 +154,59 @@ TEST(RenderSettings, EverySettingReachesTheSceneAndTheRequest) {
 
 TEST(RenderSettings, TheRenderThreadRendersWhatThePanelSet) {
   const TfEditorModel tf = editor(default_tf(spheres()->volume()));
-  const SceneParams panel = [] {
-    SceneParams p;
-    p.method = Method::preint;  // the 1D method: it differs from standard on the sharp shells
-    return p;
+  const Settings base = [] {
+    Settings s = fast_settings();
+    s.scene.method = Method::preint;  // the 1D method: it differs from standard on the sharp shells
+    return s;
   }();
-  const RenderOptions base = fast_options();
 
   // Size: the resolution slider at 50% of a 120 x 80 view.
-  const PublishedFrame half =
-      render(panel, base, tf, render_size(120, 80, resolution_from_percent(50)));
+  const PublishedFrame half = render(base, tf, render_size(120, 80, resolution_from_percent(50)));
   EXPECT_EQ(half.frame->width, 60);
   EXPECT_EQ(half.frame->height, 40);
 
   // ISA: every available one is the one used; automatic means the best.
   for (Isa i : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
     if (!isa_available(i)) continue;
-    RenderOptions o = base;
-    o.isa = i;
-    EXPECT_EQ(render(panel, o, tf).stats.isa, i) << isa_name(i);
+    Settings o = base;
+    o.engine.isa = i;
+    EXPECT_EQ(render(o, tf).stats.isa, i) << isa_name(i);
   }
-  RenderOptions automatic = base;
-  automatic.isa = Isa::automatic;
-  EXPECT_EQ(render(panel, automatic, tf).stats.isa, best_isa());
+  Settings automatic = base;
+  automatic.engine.isa = Isa::automatic;
+  EXPECT_EQ(render(automatic, tf).stats.isa, best_isa());
 
   // ESS: the transparent space around the spheres is skipped, so fewer samples.
-  RenderOptions no_ess = base;
-  no_ess.ess = false;
-  EXPECT_LT(render(panel, base, tf).stats.samples, render(panel, no_ess, tf).stats.samples);
+  Settings no_ess = base;
+  no_ess.engine.ess = false;
+  EXPECT_LT(render(base, tf).stats.samples, render(no_ess, tf).stats.samples);
 
   // ERT: with a nearly opaque TF, rays stop early when it is on.
   const TfEditorModel opaque = editor(test::constant_tf(0.9));
-  RenderOptions no_ert = base;
-  set_early_termination(no_ert, false);
-  EXPECT_LT(render(panel, base, opaque).stats.samples, render(panel, no_ert, opaque).stats.samples);
+  Settings no_ert = base;
+  set_early_termination(no_ert.engine, false);
+  EXPECT_LT(render(base, opaque).stats.samples, render(no_ert, opaque).stats.samples);
 
   // Sample distance: a quarter of the distance takes about four times the samples (ESS and ERT
   // off so that only the ray length counts).
-  RenderOptions plain = no_ess;
-  set_early_termination(plain, false);
-  SceneParams fine = panel;
-  set_sample_distance(fine, panel.step / 4);
-  const double ratio = double(render(fine, plain, tf).stats.samples) /
-                       double(render(panel, plain, tf).stats.samples);
+  Settings plain = no_ess;
+  set_early_termination(plain.engine, false);
+  Settings fine = plain;
+  set_sample_distance(fine.scene, base.scene.step / 4);
+  const double ratio = double(render(fine, tf).stats.samples) / double(render(plain, tf).stats.samples);
   EXPECT_NEAR(ratio, 4.0, 0.2);
 
   // Method: post-classification and pre-integration differ on the spheres' sharp shells
   // (metric: max per-channel absolute difference of premultiplied RGBA).
-  SceneParams standard = panel;
-  standard.method = Method::standard;
-  EXPECT_GT(test::compare(*render(standard, base, tf).frame, *render(panel, base, tf).frame).max,
-            0.01f);
+  Settings standard = base;
+  standard.scene.method = Method::standard;
+  EXPECT_GT(test::compare(*render(standard, tf).frame, *render(base, tf).frame).max, 0.01f);
 
   // Threshold: skipping the segments below it changes the image.
   TfEditorModel thresholded = tf;
   set_threshold_enabled(thresholded, true);
   thresholded.set_threshold(0.5 * (tf.window().lo + tf.window().hi));
-  const PublishedFrame with = render(panel, base, thresholded), without = render(panel, base, tf);
+  const PublishedFrame with = render(base, thresholded), without = render(base, tf);
   EXPECT_GT(test::compare(*with.frame, *without.frame).max, 0.01f);
 }
 
@@ -232,39 +231,36 @@ TEST(RenderSettings, AutomaticLayoutIsRedundantUnderAQuarterOfRam) {
 // preint-full, the back-weighted 2D table) in the scene; the lit frame differs from the unlit one.
 TEST(RenderSettings, ShadingReachesTheSceneTheRequestAndTheImage) {
   const TfEditorModel tf = editor(default_tf(spheres()->volume()));
-  SceneParams panel;
-  panel.method = Method::preint;  // the 1D method first: the moment table alone
-  RenderOptions o = fast_options();
+  Settings panel = fast_settings();
+  panel.scene.method = Method::preint;  // the 1D method first: the moment table alone
   const BuiltScene unlit_scene = build_scene(spheres(), tf.to_tf(), scene_params_for(panel, tf));
   EXPECT_TRUE(unlit_scene.scene->tables->moment.empty());
 
-  set_shading_enabled(panel, o, true);
-  EXPECT_TRUE(panel.shade);
-  EXPECT_TRUE(o.shading.on);
-  o.shading.specular = 0.6;
+  // The Shade checkbox is one field: the scene's tables and the request both follow it.
+  Settings unlit = panel;
+  panel.shading.on = true;
+  panel.shading.specular = 0.6;
   const SceneParams p = scene_params_for(panel, tf);
   EXPECT_TRUE(p.shade);
   const BuiltScene lit_scene = build_scene(spheres(), tf.to_tf(), p);
   EXPECT_FALSE(lit_scene.scene->tables->moment.empty());
   EXPECT_TRUE(lit_scene.scene->tables->full_back.empty());  // only preint-full needs it
-  const RenderRequest r = make_render_request(lit_scene.scene, p.method, o, {40, 40}, camera(), 7);
+  const RenderRequest r =
+      make_render_request(lit_scene.scene, p.method, render_options_for(panel), {40, 40}, camera(), 7);
   EXPECT_TRUE(r.options.shading.on);
   EXPECT_EQ(r.options.shading.specular, 0.6);
 
   // Rendered: lighting changes the image (metric: max per-channel absolute difference of
   // premultiplied RGBA; the spheres' shells are lit from the camera, so well above 0.01).
-  RenderOptions unlit = o;
-  SceneParams unlit_panel = panel;
-  set_shading_enabled(unlit_panel, unlit, false);
-  EXPECT_GT(test::compare(*render(panel, o, tf).frame, *render(unlit_panel, unlit, tf).frame).max, 0.01f);
+  EXPECT_GT(test::compare(*render(panel, tf).frame, *render(unlit, tf).frame).max, 0.01f);
 
   // preint-full: the scene carries both tables, and a shaded frame renders without error.
-  SceneParams full = panel;
-  full.method = Method::preint_full;
+  Settings full = panel;
+  full.scene.method = Method::preint_full;
   const BuiltScene full_scene = build_scene(spheres(), tf.to_tf(), scene_params_for(full, tf));
   EXPECT_FALSE(full_scene.scene->tables->moment.empty());
   EXPECT_FALSE(full_scene.scene->tables->full_back.empty());
-  SceneParams full_unlit = full;
-  full_unlit.shade = false;
-  EXPECT_GT(test::compare(*render(full, o, tf).frame, *render(full_unlit, unlit, tf).frame).max, 0.01f);
+  Settings full_unlit = full;
+  full_unlit.shading.on = false;
+  EXPECT_GT(test::compare(*render(full, tf).frame, *render(full_unlit, tf).frame).max, 0.01f);
 }

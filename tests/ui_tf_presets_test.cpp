@@ -238,14 +238,14 @@ TEST(TfPresets, ChoosingACtPresetLightsTheViewer) {
     return c.frame_complete();
   };
   ASSERT_TRUE(wait());
-  ASSERT_FALSE(c.options().shading.on);
-  c.options().shading.diffuse = 0.5;
+  ASSERT_FALSE(c.settings().shading.on);
+  c.settings().shading.diffuse = 0.5;
   c.apply_preset(preset_index("Bone (CT)"));
   ASSERT_TRUE(wait());
-  EXPECT_TRUE(c.options().shading.on);
-  EXPECT_EQ(c.options().shading.diffuse, 0.9);
+  EXPECT_TRUE(c.settings().shading.on);
+  EXPECT_EQ(c.settings().shading.diffuse, 0.9);
   EXPECT_TRUE(c.built_params().shade);
   c.apply_preset(preset_index("Grayscale ramp"));
   ASSERT_TRUE(wait());
-  EXPECT_TRUE(c.options().shading.on);
+  EXPECT_TRUE(c.settings().shading.on);
 }

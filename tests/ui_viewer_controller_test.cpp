@@ -80,12 +80,12 @@ TEST(ViewerController, NoVolumeOpensTheDefaultBuiltin) {
   open(c);
   EXPECT_EQ(c.volume()->spec, std::string("builtin:") + kDefaultBuiltin);
   // The first view is lit (the built-in's look), and the scene was built for it.
-  EXPECT_TRUE(c.options().shading.on);
+  EXPECT_TRUE(c.settings().shading.on);
   EXPECT_TRUE(c.built_params().shade);
   // A file keeps today's default: unlit.
   ViewerController ramp(small_config());
   open(ramp);
-  EXPECT_FALSE(ramp.options().shading.on);
+  EXPECT_FALSE(ramp.settings().shading.on);
 }
 
 TEST(ViewerController, TfEditsReachTheImageAndUndoRestoresIt) {
@@ -107,11 +107,11 @@ TEST(ViewerController, ASettingChangeRebuildsTheScene) {
   ViewerController c(small_config());
   open(c);
   EXPECT_EQ(c.scene().scene->tables->size, 256);
-  c.scene_params().table_size = 1024;
+  c.settings().scene.table_size = 1024;
   ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
   EXPECT_EQ(c.built_params().table_size, 1024);
   EXPECT_EQ(c.scene().scene->tables->size, 1024);
-  c.scene_params().table_size = 100;  // not a size the tables come in
+  c.settings().scene.table_size = 100;  // not a size the tables come in
   c.update();
   EXPECT_FALSE(c.scene_error().empty());
 }
@@ -121,7 +121,7 @@ TEST(ViewerController, ShadeRebuildsTheSceneAndTheCoefficientsChangeTheImageLive
   open(c);
   EXPECT_TRUE(c.scene().scene->tables->moment.empty());
   const std::vector<float> unlit = pixels(c);
-  set_shading_enabled(c.scene_params(), c.options(), true);
+  c.settings().shading.on = true;  // the Shade checkbox
   c.camera_changed();
   ASSERT_TRUE(pump(c, [&] { return c.frame_complete() && c.built_params().shade; })) << c.scene_error();
   EXPECT_TRUE(c.scene_error().empty()) << c.scene_error();
@@ -130,11 +130,72 @@ TEST(ViewerController, ShadeRebuildsTheSceneAndTheCoefficientsChangeTheImageLive
   EXPECT_NE(lit, unlit);
   // A coefficient is a render option: a new frame from the same scene.
   const auto scene = c.scene().scene;
-  c.options().shading.ambient = 1.0;
+  c.settings().shading.ambient = 1.0;
   c.camera_changed();
   ASSERT_TRUE(pump(c, [&] { return c.frame_complete() && pixels(c) != lit; }));
   EXPECT_EQ(c.scene().scene, scene);
   EXPECT_TRUE(c.current_session().shading.on);
+}
+
+// The controller's live state is one Settings: what the panels set there is what renders (the
+// derived request and scene) and what a session saves; the editor's threshold and window are
+// copied in on update.
+TEST(ViewerController, TheLiveSettingsAreWhatRendersAndWhatASessionSaves) {
+  ViewerController c(small_config());
+  open(c);
+  Settings& s = c.settings();
+  s.scene.method = Method::standard;
+  s.scene.step = 0.75;
+  s.engine.ert = 0;
+  s.engine.ess = false;
+  s.engine.isa = Isa::scalar;
+  s.shading.on = true;
+  s.shading.specular = 0.55;
+  const DataWindow w = c.tf().window();
+  c.tf().set_threshold(w.lo + 0.25 * (w.hi - w.lo));
+  c.camera_changed();
+  ASSERT_TRUE(pump(c, [&] { return c.frame_complete() && c.built_params().method == Method::standard; }));
+  EXPECT_DOUBLE_EQ(c.settings().scene.threshold.value_or(-1), w.lo + 0.25 * (w.hi - w.lo));
+  EXPECT_FALSE(c.settings().scene.window.has_value());  // the volume's own window
+  const SceneParams& built = c.built_params();
+  EXPECT_EQ(built.step, 0.75);
+  EXPECT_TRUE(built.shade);
+  EXPECT_EQ(built.threshold, c.settings().scene.threshold);
+  EXPECT_FLOAT_EQ(c.scene().scene->tables->step, 0.75f);
+  EXPECT_FALSE(c.scene().scene->tables->moment.empty());  // lit tables
+  const RenderOptions o = c.render_options();
+  EXPECT_EQ(o.method, Method::standard);
+  EXPECT_EQ(o.ert, 0.0f);
+  EXPECT_FALSE(o.ess);
+  EXPECT_EQ(o.isa, Isa::scalar);
+  EXPECT_EQ(o.threads, 2);
+  EXPECT_TRUE(o.shading == c.settings().shading);
+  EXPECT_EQ(o.layout, c.layout());
+  EXPECT_EQ(c.shown().stats.isa, Isa::scalar);
+  // The session is the live settings with the volume, the editor's TF and the arcball's camera.
+  const Settings ses = c.current_session();
+  EXPECT_TRUE(ses.scene == c.settings().scene);
+  EXPECT_TRUE(ses.engine == c.settings().engine);
+  EXPECT_TRUE(ses.shading == c.settings().shading);
+  EXPECT_EQ(ses.volume, "builtin:ramp");
+  ASSERT_TRUE(ses.tf.has_value());
+  EXPECT_TRUE(*ses.tf == c.tf().to_tf());
+  EXPECT_FALSE(ses.tf_path.has_value());
+  EXPECT_TRUE(ses.camera.orientation.has_value());
+  // A window other than the volume's is a setting too.
+  ASSERT_TRUE(c.tf().set_window({w.lo + 10, w.hi - 10}));
+  c.update();
+  ASSERT_TRUE(c.settings().scene.window.has_value());
+  EXPECT_EQ(c.settings().scene.window->lo, w.lo + 10);
+  EXPECT_TRUE(c.current_session().scene.window == c.settings().scene.window);
+  // The layout is the settings' engine.layout (unset = automatic), applied on update.
+  c.settings().engine.layout = Layout::redundant;
+  c.update();
+  EXPECT_EQ(c.layout_mode(), LayoutMode::redundant);
+  EXPECT_EQ(c.layout(), Layout::redundant);
+  EXPECT_EQ(c.render_options().layout, Layout::redundant);
+  c.set_layout_mode(LayoutMode::automatic);
+  EXPECT_FALSE(c.settings().engine.layout.has_value());
 }
 
 TEST(ViewerController, AFailedLoadKeepsThePreviousVolume) {
@@ -359,11 +420,11 @@ TEST(ViewerController, ChoosesTheVoxelLayoutByMemoryUnlessTold) {
     c.set_ram_bytes(uint64_t(1) << 34);  // 16 GiB: the ramp's layouts fit many times
     open(c);
     EXPECT_EQ(c.layout_mode(), LayoutMode::automatic);
-    EXPECT_EQ(c.options().layout, Layout::redundant);
+    EXPECT_EQ(c.layout(), Layout::redundant);
     const std::vector<float> redundant = pixels(c);
     // The toggle: plain renders the same image (the layouts hold the same samples).
     c.set_layout_mode(LayoutMode::plain);
-    EXPECT_EQ(c.options().layout, Layout::plain);
+    EXPECT_EQ(c.layout(), Layout::plain);
     ASSERT_TRUE(pump(c, [&] { return c.frame_complete(); }));
     EXPECT_EQ(pixels(c), redundant);
   }
@@ -371,9 +432,9 @@ TEST(ViewerController, ChoosesTheVoxelLayoutByMemoryUnlessTold) {
     ViewerController c(small_config());
     c.set_ram_bytes(4096);  // a machine too small for the redundant copy
     open(c);
-    EXPECT_EQ(c.options().layout, Layout::plain);
+    EXPECT_EQ(c.layout(), Layout::plain);
     c.set_layout_mode(LayoutMode::redundant);
-    EXPECT_EQ(c.options().layout, Layout::redundant);
+    EXPECT_EQ(c.layout(), Layout::redundant);
     EXPECT_TRUE(c.needs_redraw());  // a new request is due
   }
   {
@@ -383,6 +444,6 @@ TEST(ViewerController, ChoosesTheVoxelLayoutByMemoryUnlessTold) {
     c.set_ram_bytes(uint64_t(1) << 34);
     open(c);
     EXPECT_EQ(c.layout_mode(), LayoutMode::plain);
-    EXPECT_EQ(c.options().layout, Layout::plain);
+    EXPECT_EQ(c.layout(), Layout::plain);
   }
 }

@@ -7,14 +7,14 @@
 
 namespace tauview::ui {
 
-bool early_termination(const RenderOptions& o) { return o.ert > 0; }
+bool early_termination(const EngineSettings& e) { return e.ert > 0; }
 
-void set_early_termination(RenderOptions& o, bool on) { o.ert = on ? kErtOn : 0.0f; }
+void set_early_termination(EngineSettings& e, bool on) { e.ert = on ? kErtOn : 0.0f; }
 
-void set_sample_distance(SceneParams& p, double step) { p.step = std::max(0.01, step); }
+void set_sample_distance(SceneSettings& s, double step) { s.step = std::max(0.01, step); }
 
-int threads_shown(const RenderOptions& o, int hardware_threads) {
-  return o.threads > 0 ? o.threads : hardware_threads;
+int threads_shown(const EngineSettings& e, int hardware_threads) {
+  return e.threads > 0 ? e.threads : hardware_threads;
 }
 
 int resolution_percent(float resolution) { return int(std::lround(resolution * 100)); }
@@ -48,12 +48,13 @@ void set_threshold_enabled(TfEditorModel& m, bool on) {
   m.set_threshold(on ? std::optional<double>(w.lo + 0.1 * (w.hi - w.lo)) : std::nullopt);
 }
 
-void set_shading_enabled(SceneParams& p, RenderOptions& o, bool on) { p.shade = o.shading.on = on; }
-
-SceneParams scene_params_for(SceneParams panel, const TfEditorModel& tf) {
-  panel.threshold = tf.threshold();
-  panel.window = tf.window();
-  return panel;
+SceneParams scene_params_for(const Settings& s, const TfEditorModel& tf) {
+  SceneParams p;
+  static_cast<SceneSettings&>(p) = s.scene;
+  p.threshold = tf.threshold();
+  p.window = tf.window();
+  p.shade = s.shading.on;
+  return p;
 }
 
 RenderRequest make_render_request(std::shared_ptr<const Scene> scene, Method method,

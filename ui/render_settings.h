@@ -1,7 +1,8 @@
-// The Rendering panel's controls as functions of the state they edit, and the request the
-// render thread receives for them. The widgets only call these, so tests check without a window
-// that each control (method, sample distance, table size, threshold, ERT, ESS, threads, ISA,
-// resolution, voxel layout) reaches the scene snapshot or the RenderOptions.
+// The Rendering panel's controls as functions of the settings they edit (the viewer's live
+// Settings, settings.h), and the scene parameters and request derived from them. The widgets only
+// call these, so tests check without a window that each control (method, sample distance, table
+// size, threshold, ERT, ESS, threads, ISA, resolution, voxel layout, Shade) reaches the scene
+// snapshot or the RenderOptions.
 #pragma once
 
 #include <cstdint>
@@ -11,20 +12,21 @@
 #include "render_size.h"
 #include "render_thread.h"
 #include "scene_builder.h"
+#include "settings.h"
 #include "tf_editor_model.h"
 
 namespace tauview::ui {
 
 // The ERT checkbox switches between the renderer's default cut-off and none.
 inline constexpr float kErtOn = 0.004f;
-bool early_termination(const RenderOptions& o);
-void set_early_termination(RenderOptions& o, bool on);
+bool early_termination(const EngineSettings& e);
+void set_early_termination(EngineSettings& e, bool on);
 
 // The sample distance slider, in grid units (never below 0.01).
-void set_sample_distance(SceneParams& p, double step);
+void set_sample_distance(SceneSettings& s, double step);
 
 // The threads slider shows the count in use: 0 (all) shows the hardware's.
-int threads_shown(const RenderOptions& o, int hardware_threads);
+int threads_shown(const EngineSettings& e, int hardware_threads);
 
 // The resolution slider, in percent of the view's pixels.
 int resolution_percent(float resolution);
@@ -44,12 +46,11 @@ Layout choose_layout(LayoutMode mode, uint64_t plain_bytes, uint64_t redundant_b
 // The machine's physical memory (0 when unknown: then automatic takes plain).
 uint64_t physical_memory_bytes();
 
-// The Shade checkbox: lighting is a render option, but the scene's tables depend on it too
-// (SceneParams::shade), so both change together and the scene is rebuilt.
-void set_shading_enabled(SceneParams& p, RenderOptions& o, bool on);
-
-// The parameters of the next scene snapshot: the panel's, with the editor's threshold and window.
-SceneParams scene_params_for(SceneParams panel, const TfEditorModel& tf);
+// The parameters of the next scene snapshot, derived from the settings: their scene part with
+// the editor's threshold and window (the editor owns those: they have undo), and lighting tables
+// when Settings::shading.on (the Shade checkbox: one field, which the request's lighting and the
+// scene's tables both follow).
+SceneParams scene_params_for(const Settings& s, const TfEditorModel& tf);
 
 // The request for a built scene: the panel's options (ERT, ESS, threads, ISA), the method the
 // scene was built for, and the size to render.

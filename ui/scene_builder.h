@@ -11,10 +11,10 @@
 
 namespace tauview::ui {
 
-// The scene part of the settings (settings.h: method, d, threshold, window, table size) as the
-// Rendering panel edits it, and whether the tables carry lighting: Settings::shading.on, which
-// the Shade checkbox sets together with RenderOptions::shading.on (set_shading_enabled). Shaded
-// tables add the moment table and, for preint-full, the back-weighted 2D table.
+// What a scene snapshot is baked from, derived from the settings (settings.h; the viewer's by
+// scene_params_for in render_settings.h): their scene part (method, d, threshold, window, table
+// size) and whether the tables carry lighting (Settings::shading.on). Shaded tables add the
+// moment table and, for preint-full, the back-weighted 2D table.
 struct SceneParams : SceneSettings {
   bool shade = false;
 };

@@ -26,21 +26,9 @@ double seconds_since(ViewerController::Clock::time_point t) {
 
 }  // namespace
 
-namespace {
-
-SceneParams scene_params_of(const Settings& s) {
-  SceneParams p;
-  static_cast<SceneSettings&>(p) = s.scene;
-  p.shade = s.shading.on;
-  return p;
-}
-
-}  // namespace
-
 ViewerController::ViewerController(const ViewerConfig& cfg, std::function<void()> wake)
     : cfg_(cfg),
-      scene_params_(scene_params_of(cfg.settings)),
-      options_(render_options_for(cfg.settings)),
+      settings_(cfg.settings),
       background_(cfg.background),
       loop_(std::make_unique<RenderLoop>(std::move(wake))) {
   const Settings& s = cfg_.settings;
@@ -58,7 +46,7 @@ ViewerController::ViewerController(const ViewerConfig& cfg, std::function<void()
   dialogs_.render_path.set("render.png");
   dialogs_.window_path.set("window.png");
   if (cfg_.frame_log) frame_log_.open(*cfg_.frame_log);
-  if (s.engine.layout) layout_mode_ = *s.engine.layout == Layout::redundant ? LayoutMode::redundant : LayoutMode::plain;
+  apply_layout_mode();
 }
 
 // The render loop reads only its views' snapshots, but it calls `wake`, which may reach
@@ -127,8 +115,7 @@ void ViewerController::install(LoadedVolume v) {
   }
   // A built-in designed to be lit (builtin:knot, the first view) turns shading on; a session
   // applied below sets its own.
-  if (auto look = builtin_look(v.volume->volume()); look && look->shade && !options_.shading.on)
-    set_shading_enabled(scene_params_, options_, true);
+  if (auto look = builtin_look(v.volume->volume()); look && look->shade) settings_.shading.on = true;
   volume_ = std::move(v);
   apply_layout_mode();
   histogram_ = volume_->histogram, histogram_window_ = volume_->window;
@@ -161,26 +148,39 @@ void ViewerController::apply_preset(int index) {
   preset_ = index;
   apply_tf_preset(tf_, index, volume_->default_tf);
   // The CT presets carry lighting, as Slicer's do (tf_presets.h).
-  if (apply_preset_lighting(options_.shading, index)) {
-    set_shading_enabled(scene_params_, options_, options_.shading.on);
-    request_dirty_ = true;
-  }
+  if (apply_preset_lighting(settings_.shading, index)) request_dirty_ = true;
+}
+
+LayoutMode ViewerController::layout_mode() const {
+  const std::optional<Layout>& l = settings_.engine.layout;
+  if (!l) return LayoutMode::automatic;
+  return *l == Layout::redundant ? LayoutMode::redundant : LayoutMode::plain;
 }
 
 void ViewerController::set_layout_mode(LayoutMode m) {
-  layout_mode_ = m;
+  if (m == LayoutMode::automatic) settings_.engine.layout.reset();
+  else settings_.engine.layout = m == LayoutMode::redundant ? Layout::redundant : Layout::plain;
   apply_layout_mode();
 }
 
 void ViewerController::apply_layout_mode() {
-  const Layout before = options_.layout;
+  const Layout before = layout_;
+  const LayoutMode mode = layout_mode();
   if (volume_) {
     const PreparedVolume& pv = *volume_->volume;
-    options_.layout = choose_layout(layout_mode_, pv.plain_bytes(), pv.redundant_bytes(), ram_bytes_);
-  } else if (layout_mode_ != LayoutMode::automatic) {
-    options_.layout = layout_mode_ == LayoutMode::redundant ? Layout::redundant : Layout::plain;
+    layout_ = choose_layout(mode, pv.plain_bytes(), pv.redundant_bytes(), ram_bytes_);
+  } else if (mode != LayoutMode::automatic) {
+    layout_ = mode == LayoutMode::redundant ? Layout::redundant : Layout::plain;
   }
-  if (options_.layout != before) request_dirty_ = true;
+  if (layout_ != before) request_dirty_ = true;
+}
+
+RenderOptions ViewerController::render_options() const {
+  RenderOptions o = render_options_for(settings_);
+  o.layout = layout_;
+  o.method = scene_built_params_.method;
+  o.nominal = false;  // the viewer shows no nominal sample count
+  return o;
 }
 
 void ViewerController::reset_view() { arcball_.reset(), request_dirty_ = true, note_input(); }
@@ -191,6 +191,7 @@ void ViewerController::set_view_size(int w, int h) { view_px_w_ = w, view_px_h_ 
 
 void ViewerController::set_governor(const GovernorSettings& g) {
   governor_ = g;
+  settings_.target_fps = g.target_fps;
   if (loop_) loop_->set_governor(g);
 }
 
@@ -217,22 +218,26 @@ void ViewerController::end_drag() { dragging_view_ = false; }
 
 void ViewerController::rebuild_scene() {
   if (!volume_) return;
-  scene_params_ = scene_params_for(scene_params_, tf_);
-  scene_params_.shade = options_.shading.on;  // the tables follow the Shade checkbox
-  const bool params_changed = scene_params_.method != scene_built_params_.method ||
-                              scene_params_.step != scene_built_params_.step ||
-                              scene_params_.threshold != scene_built_params_.threshold ||
-                              scene_params_.table_size != scene_built_params_.table_size ||
-                              scene_params_.shade != scene_built_params_.shade;
+  // The editor's threshold and window are the settings' (a window equal to the volume's is its
+  // default: unset).
+  SceneSettings& sc = settings_.scene;
+  sc.threshold = tf_.threshold();
+  const DataWindow dw = tf_.window();
+  if (dw == volume_->window) sc.window.reset();
+  else sc.window = dw;
+  const SceneParams want = scene_params_for(settings_, tf_);
+  const bool params_changed = want.method != scene_built_params_.method || want.step != scene_built_params_.step ||
+                              want.threshold != scene_built_params_.threshold ||
+                              want.table_size != scene_built_params_.table_size || want.shade != scene_built_params_.shade;
   if (!scene_dirty_ && !params_changed && scene_tf_revision_ == tf_.revision()) return;
   if (!scene_dirty_) note_input();  // an edit (a new volume is not one)
   try {
-    scene_ = build_scene(volume_->volume, tf_.to_tf(), scene_params_);
+    scene_ = build_scene(volume_->volume, tf_.to_tf(), want);
     scene_error_.clear();
   } catch (const std::exception& e) {
     scene_error_ = e.what();
   }
-  scene_built_params_ = scene_params_;
+  scene_built_params_ = want;
   scene_tf_revision_ = tf_.revision();
   scene_dirty_ = false;
   request_dirty_ = true;
@@ -242,9 +247,7 @@ ViewState ViewerController::make_view() {
   ViewState v;
   v.scene = scene_.scene;
   v.camera = arcball_.camera(volume_->volume->volume().bounding_radius());
-  v.options = options_;
-  v.options.method = scene_built_params_.method;
-  v.options.nominal = false;  // the viewer shows no nominal sample count
+  v.options = render_options();
   v.view_w = view_px_w_, v.view_h = view_px_h_;
   v.resolution = resolution_;
   v.tag = next_tag_++;
@@ -278,6 +281,7 @@ void ViewerController::send_view() {
 }
 
 void ViewerController::update() {
+  apply_layout_mode();  // the panel may have set the settings' layout
   rebuild_scene();
   const uint64_t before = submitted_tag_;
   const bool was_interacting = interacting_;
@@ -354,12 +358,12 @@ void ViewerController::apply_session(const Settings& s) {
   }
   tf_.set_tf(tf, w);
   tf_.set_threshold(sc.threshold, false);
-  scene_params_.method = sc.method;
-  scene_params_.step = sc.step;
-  scene_params_.table_size = sc.table_size;
-  options_.ert = s.engine.ert;
-  options_.ess = s.engine.ess;
-  options_.shading = s.shading;
+  settings_.scene.method = sc.method;
+  settings_.scene.step = sc.step;
+  settings_.scene.table_size = sc.table_size;
+  settings_.engine.ert = s.engine.ert;
+  settings_.engine.ess = s.engine.ess;
+  settings_.shading = s.shading;
   const OrbitParams& framing = s.camera.orbit;
   if (s.camera.orientation) {
     const auto& q = *s.camera.orientation;
@@ -382,30 +386,26 @@ void ViewerController::load_session_file(const std::string& path) {
 }
 
 Settings ViewerController::current_session() const {
-  Settings s;
-  if (!volume_) return s;
+  if (!volume_) return Settings{};
+  // The live settings, with the parts their owners keep: the volume, the editor's TF, threshold
+  // and window, the arcball's camera.
+  Settings s = settings_;
   s.volume = volume_->spec;
   // Sessions resolve relative paths against their own folder: store the volume's absolute path.
   if (s.volume.rfind("builtin:", 0) != 0) s.volume = std::filesystem::absolute(s.volume).string();
   s.raw = volume_->raw;
+  s.tf_path.reset();
   s.tf = tf_.to_tf();
+  s.camera = CameraSettings{};
   const Arcball& a = arcball_;
   s.camera.orientation = std::array<double, 4>{a.orientation.w, a.orientation.x, a.orientation.y, a.orientation.z};
   OrbitParams& o = s.camera.orbit;
   o.zoom = a.zoom, o.fov_deg = a.fov_deg, o.ortho = a.ortho, o.pan_x = a.pan_x, o.pan_y = a.pan_y;
   SceneSettings& sc = s.scene;
-  sc.method = scene_params_.method;
-  sc.step = scene_params_.step;
   sc.threshold = tf_.threshold();
-  DataWindow dw = tf_.window();
-  if (dw.lo != volume_->window.lo || dw.hi != volume_->window.hi) sc.window = dw;
-  sc.table_size = scene_params_.table_size;
-  s.engine.ert = options_.ert;
-  s.engine.ess = options_.ess;
-  s.engine.threads = options_.threads;
-  s.engine.isa = options_.isa;
-  if (layout_mode_ != LayoutMode::automatic) s.engine.layout = options_.layout;
-  s.shading = options_.shading;
+  const DataWindow dw = tf_.window();
+  if (dw == volume_->window) sc.window.reset();
+  else sc.window = dw;
   s.target_fps = governor_.target_fps;
   return s;
 }

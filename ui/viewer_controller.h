@@ -105,23 +105,35 @@ class ViewerController {
   // "tauview — NAME" once a volume is open.
   std::string title() const;
 
-  // [SECTION] What is shown: the TF, camera and render settings the panels edit
+  // [SECTION] What is shown: the TF, camera and settings the panels edit
+  // The live settings (settings.h), the one model the panels edit and sessions save: the scene
+  // (method, d, table size), the engine (ERT, ESS, threads, ISA; layout unset = automatic, see
+  // layout_mode) and lighting (shading.on is the Shade checkbox: the request's lighting and the
+  // scene's lighting tables both follow it). Two parts have owners with their own undo and
+  // interaction, and are copied in on each update(): the threshold and data window from the TF
+  // editor, the camera from the arcball (current_session()). What is rendered is derived from
+  // these where a frame is requested (scene_params_for, render_options()).
+  Settings& settings() { return settings_; }
+  const Settings& settings() const { return settings_; }
+  // What the next frame renders with: the settings' options, the resolved voxel layout and the
+  // built scene's method.
+  RenderOptions render_options() const;
+  // The voxel layout in use (the settings' one, or the automatic choice for this volume).
+  Layout layout() const { return layout_; }
   TfEditorModel& tf() { return tf_; }
   const TfEditorModel& tf() const { return tf_; }
   // The TF plot's histogram over the editor's data window (recomputed when the window moves).
   const std::vector<uint64_t>& histogram();
   Arcball& arcball() { return arcball_; }
-  SceneParams& scene_params() { return scene_params_; }
-  RenderOptions& options() { return options_; }
-  const RenderOptions& options() const { return options_; }
   float& resolution() { return resolution_; }
   // The frame-time governor (View menu: on/off, target 15/30/60 fps).
   const GovernorSettings& governor() const { return governor_; }
   void set_governor(const GovernorSettings& g);
   std::array<float, 3>& background() { return background_; }
   int& preset() { return preset_; }
-  // The voxel layout control: automatic (by memory, see choose_layout), plain or redundant.
-  LayoutMode layout_mode() const { return layout_mode_; }
+  // The voxel layout control: automatic (by memory, see choose_layout), plain or redundant: the
+  // settings' engine.layout (unset = automatic).
+  LayoutMode layout_mode() const;
   void set_layout_mode(LayoutMode m);
   // The machine's memory the automatic choice is made against (tests set it).
   void set_ram_bytes(uint64_t bytes) { ram_bytes_ = bytes; }
@@ -230,19 +242,18 @@ class ViewerController {
 
   TfEditorModel tf_;
   Arcball arcball_;
-  SceneParams scene_params_;
-  RenderOptions options_;
+  Settings settings_;
+  Layout layout_ = Layout::plain;  // resolved from settings_.engine.layout (apply_layout_mode)
   std::array<float, 3> background_;
   float resolution_ = 1.0f;  // render resolution relative to the view's pixels
   GovernorSettings governor_;
   int preset_ = 0;
-  LayoutMode layout_mode_ = LayoutMode::automatic;
   uint64_t ram_bytes_ = physical_memory_bytes();
   void apply_layout_mode();
   std::vector<uint64_t> histogram_;
   DataWindow histogram_window_;
 
-  // The snapshot and its provenance.
+  // The snapshot and what it was built from (derived from settings_ and the editor).
   BuiltScene scene_;
   uint64_t scene_tf_revision_ = ~0ull;
   SceneParams scene_built_params_;

@@ -126,9 +126,9 @@ void draw_tf_section(ViewerController& c, PanelState& p) {
 void draw_lighting(ViewerController& c) {
   ImGui::Separator();
   ImGui::TextUnformatted("Lighting");
-  Shading& sh = c.options().shading;
+  Shading& sh = c.settings().shading;
   bool on = sh.on;
-  if (ImGui::Checkbox("Shade", &on)) set_shading_enabled(c.scene_params(), c.options(), on), c.camera_changed();
+  if (ImGui::Checkbox("Shade", &on)) c.settings().shading.on = on, c.camera_changed();
   ImGui::BeginDisabled(!sh.on);
   const auto slider = [&c](const char* label, double& v, float lo, float hi, ImGuiSliderFlags flags) {
     float f = float(v);
@@ -168,42 +168,42 @@ void draw_lighting(ViewerController& c) {
 void draw_render_section(ViewerController& c) {
   if (!ImGui::CollapsingHeader("Rendering", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushItemWidth(-ImGui::GetFontSize() * 8.5f);
-  if (ImGui::BeginCombo("Method", method_label(c.scene_params().method))) {
+  if (ImGui::BeginCombo("Method", method_label(c.settings().scene.method))) {
     for (Method m : kAllMethods)
-      if (ImGui::Selectable(method_label(m), m == c.scene_params().method)) c.scene_params().method = m;
+      if (ImGui::Selectable(method_label(m), m == c.settings().scene.method)) c.settings().scene.method = m;
     ImGui::EndCombo();
   }
-  float step = float(c.scene_params().step);
+  float step = float(c.settings().scene.step);
   if (ImGui::SliderFloat("Sample distance", &step, 0.05f, 4.0f, "%.3f", ImGuiSliderFlags_Logarithmic))
-    set_sample_distance(c.scene_params(), step);
+    set_sample_distance(c.settings().scene, step);
   // Larger summed tables resolve 16-bit data more finely (preint-full's 2D table stays 256).
   const int sizes[] = {256, 1024, 4096};
-  if (ImGui::BeginCombo("Table size", std::to_string(c.scene_params().table_size).c_str())) {
+  if (ImGui::BeginCombo("Table size", std::to_string(c.settings().scene.table_size).c_str())) {
     for (int n : sizes)
-      if (ImGui::Selectable(std::to_string(n).c_str(), n == c.scene_params().table_size)) c.scene_params().table_size = n;
+      if (ImGui::Selectable(std::to_string(n).c_str(), n == c.settings().scene.table_size)) c.settings().scene.table_size = n;
     ImGui::EndCombo();
   }
-  bool ert = early_termination(c.options());
-  if (ImGui::Checkbox("Early ray termination", &ert)) set_early_termination(c.options(), ert), c.camera_changed();
-  if (ImGui::Checkbox("Empty-space skipping", &c.options().ess)) c.camera_changed();
+  bool ert = early_termination(c.settings().engine);
+  if (ImGui::Checkbox("Early ray termination", &ert)) set_early_termination(c.settings().engine, ert), c.camera_changed();
+  if (ImGui::Checkbox("Empty-space skipping", &c.settings().engine.ess)) c.camera_changed();
   const int hw = ThreadPool::hardware_threads();
-  int threads = threads_shown(c.options(), hw);
-  if (ImGui::SliderInt("Threads", &threads, 1, std::max(hw, 1))) c.options().threads = threads, c.camera_changed();
-  if (ImGui::BeginCombo("ISA", isa_name(c.options().isa))) {
+  int threads = threads_shown(c.settings().engine, hw);
+  if (ImGui::SliderInt("Threads", &threads, 1, std::max(hw, 1))) c.settings().engine.threads = threads, c.camera_changed();
+  if (ImGui::BeginCombo("ISA", isa_name(c.settings().engine.isa))) {
     for (Isa i : {Isa::automatic, Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
       const bool ok = i == Isa::automatic || isa_available(i);
       std::string label = isa_name(i);
       if (i == Isa::automatic) label += std::string(" (") + isa_name(best_isa()) + ")";
       if (!ok) label += " (not available)";
-      if (ImGui::Selectable(label.c_str(), i == c.options().isa, ok ? 0 : ImGuiSelectableFlags_Disabled))
-        c.options().isa = i, c.camera_changed();
+      if (ImGui::Selectable(label.c_str(), i == c.settings().engine.isa, ok ? 0 : ImGuiSelectableFlags_Disabled))
+        c.settings().engine.isa = i, c.camera_changed();
     }
     ImGui::EndCombo();
   }
   // The voxel layout: auto shows what it chose (the redundant layout is built on its first frame).
   const auto layout_label = [&](LayoutMode m) {
     std::string label = layout_mode_label(m);
-    if (m == LayoutMode::automatic) label += std::string(" (") + layout_name(c.options().layout) + ")";
+    if (m == LayoutMode::automatic) label += std::string(" (") + layout_name(c.layout()) + ")";
     return label;
   };
   if (ImGui::BeginCombo("Voxel layout", layout_label(c.layout_mode()).c_str())) {
@@ -344,7 +344,7 @@ void draw_status(ViewerController& c, const PanelState& p, ImVec2 pos, ImVec2 si
     const RenderStats& st = c.shown().stats;
     StatusFigures f;
     f.ms = c.shown().render_ms, f.ui_fps = p.ui_fps, f.ui_ms = p.ui_ms, f.samples = st.samples;
-    f.layout = c.options().layout;
+    f.layout = c.layout();
     f.width = c.shown().frame->width, f.height = c.shown().frame->height;
     f.method = c.built_params().method, f.isa = st.isa;
     f.table_size = c.built_params().table_size, f.bake_us = c.scene().bake_us, f.ess_us = c.scene().ess_us;
