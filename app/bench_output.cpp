@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bench.h"
+#include "session.h"
 
 namespace tauview::bench {
 
@@ -31,6 +32,7 @@ Json to_json(const BenchResult& r) {
   j.set("load_after", Json::string(r.load_after));
   Json rows = Json::array();
   Json scenes = Json::array();
+  const Json lighting = shading_to_json(r.shading);
   for (auto& s : r.scenes) {
     for (auto& row : s.rows) {
       Json o = Json::object();
@@ -51,14 +53,10 @@ Json to_json(const BenchResult& r) {
       o.set("paper_fps", row.paper_fps > 0 ? Json::number(row.paper_fps) : Json());
       o.set("rmse", num_or_null(row.rmse));
       o.set("psnr", row.rmse ? num_or_null(psnr(*row.rmse)) : Json());
-      o.set("shade", Json::boolean(r.shading.on));
-      o.set("ambient", Json::number(r.shading.ambient));
-      o.set("diffuse", Json::number(r.shading.diffuse));
-      o.set("specular", Json::number(r.shading.specular));
-      o.set("specular_power", Json::number(r.shading.specular_power));
-      o.set("light", Json::string(light_name(r.shading)));
-      o.set("segment_lighting", Json::string(segment_lighting_name(r.shading.segments)));
-      o.set("gradient_opacity", Json::string(gradient_opacity_name(r.shading)));
+      // The lighting columns are the session's "shading" object (one JSON form), flat, with
+      // "on" and "segments" named "shade" and "segment_lighting".
+      for (const auto& [key, value] : lighting.members())
+        o.set(key == "on" ? "shade" : key == "segments" ? "segment_lighting" : key, value);
       o.set("unshaded_median_ms", num_or_null(row.unshaded_ms));
       o.set("shaded_over_unshaded", row.unshaded_ms ? num_or_null(row.median_ms / *row.unshaded_ms) : Json());
       rows.push(std::move(o));

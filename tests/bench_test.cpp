@@ -208,6 +208,42 @@ TEST(BenchMetrics, RmseAndPsnrKnownValues) {
 }
 
 // A `reference` row is rendered exactly like the cached ground truth: RMSE 0, PSNR inf / null.
+// Every row carries the lighting it was rendered with, in the session's JSON form of the
+// shading (one form; "on" and "segments" named "shade" and "segment_lighting").
+TEST(BenchJson, RowsCarryTheLightingTheyUsed) {
+  bench::BenchResult r;
+  r.cpu = "test";
+  Shading& l = r.shading;
+  l.on = true, l.ambient = 0.15, l.diffuse = 0.65, l.specular = 0.35, l.specular_power = 23.5;
+  l.headlight = false, l.light_azimuth = 30, l.light_elevation = -12.5;
+  l.segments = SegmentLighting::constant;
+  l.gradient_opacity = true, l.gradient_lo = 0.1, l.gradient_hi = 7.75;
+  bench::SceneResult s;
+  bench::Row row;
+  row.scene = "table1", row.median_ms = 1;
+  s.rows.push_back(row);
+  r.scenes.push_back(s);
+  const Json j = Json::parse(bench::to_json(r).dump(), "to_json");
+  const Json& jr = j.find("rows")->items().at(0);
+  EXPECT_TRUE(jr.find("shade")->as_bool());
+  EXPECT_EQ(jr.find("ambient")->as_number(), 0.15);
+  EXPECT_EQ(jr.find("diffuse")->as_number(), 0.65);
+  EXPECT_EQ(jr.find("specular")->as_number(), 0.35);
+  EXPECT_EQ(jr.find("specular_power")->as_number(), 23.5);
+  EXPECT_EQ(jr.find("light")->as_string(), "fixed:30,-12.5");
+  EXPECT_EQ(jr.find("segment_lighting")->as_string(), "constant");
+  EXPECT_EQ(jr.find("gradient_opacity")->as_string(), "0.1,7.75");
+  EXPECT_EQ(jr.find("on"), nullptr);
+  EXPECT_EQ(jr.find("segments"), nullptr);
+  r.shading = Shading{};
+  const Json u = Json::parse(bench::to_json(r).dump(), "to_json");
+  const Json& ur = u.find("rows")->items().at(0);
+  EXPECT_FALSE(ur.find("shade")->as_bool());
+  EXPECT_EQ(ur.find("light")->as_string(), "head");
+  EXPECT_EQ(ur.find("segment_lighting")->as_string(), "interpolated");
+  EXPECT_EQ(ur.find("gradient_opacity")->as_string(), "off");
+}
+
 TEST(BenchMetrics, ReferenceAgainstItselfIsExact) {
   bench::BenchConfig c = tiny_config();
   c.methods = {Method::reference};

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -57,8 +58,12 @@ namespace {
 
 // Exact decimal forms (%.17g) so that a written file reads back to the same settings.
 std::string exact(double v) {
+  // The shortest of 15-17 significant digits that reads back as v ("0.1", not 0.10000000000000001).
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
   return buf;
 }
 
@@ -223,6 +228,21 @@ Settings settings_from_json(const Json& j, const std::string& what, const std::s
   return s;
 }
 
+Json shading_to_json(const Shading& l) {
+  Json sh = Json::object();
+  sh.set("on", Json::boolean(l.on));
+  sh.set("ambient", Json::number(l.ambient));
+  sh.set("diffuse", Json::number(l.diffuse));
+  sh.set("specular", Json::number(l.specular));
+  sh.set("specular_power", Json::number(l.specular_power));
+  sh.set("light", Json::string(l.headlight ? std::string("head")
+                                             : "fixed:" + exact(l.light_azimuth) + "," + exact(l.light_elevation)));
+  sh.set("segments", Json::string(segment_lighting_name(l.segments)));
+  sh.set("gradient_opacity", Json::string(l.gradient_opacity ? exact(l.gradient_lo) + "," + exact(l.gradient_hi)
+                                                             : std::string("off")));
+  return sh;
+}
+
 Json settings_to_json(const Settings& s) {
   auto numbers = [](std::initializer_list<double> v) {
     Json a = Json::array();
@@ -268,19 +288,7 @@ Json settings_to_json(const Settings& s) {
   j.set("isa", Json::string(isa_name(en.isa)));
   j.set("layout", en.layout ? Json::string(layout_name(*en.layout)) : Json());
 
-  const Shading& l = s.shading;
-  Json sh = Json::object();
-  sh.set("on", Json::boolean(l.on));
-  sh.set("ambient", Json::number(l.ambient));
-  sh.set("diffuse", Json::number(l.diffuse));
-  sh.set("specular", Json::number(l.specular));
-  sh.set("specular_power", Json::number(l.specular_power));
-  sh.set("light", Json::string(l.headlight ? std::string("head")
-                                             : "fixed:" + exact(l.light_azimuth) + "," + exact(l.light_elevation)));
-  sh.set("segments", Json::string(segment_lighting_name(l.segments)));
-  sh.set("gradient_opacity", Json::string(l.gradient_opacity ? exact(l.gradient_lo) + "," + exact(l.gradient_hi)
-                                                             : std::string("off")));
-  j.set("shading", std::move(sh));
+  j.set("shading", shading_to_json(s.shading));
   j.set("target_fps", Json::number(s.target_fps));
   return j;
 }

@@ -26,6 +26,9 @@ class Json;
 // Throw Error("<what>: ...") naming the bad key and problem.
 Settings settings_from_json(const Json& j, const std::string& what, const std::string& base_dir);
 Json settings_to_json(const Settings& s);
+// The "shading" object of a session (its lighting parameters), also the bench rows' lighting
+// columns (app/bench_output.cpp), so that a lighting setting has one JSON form.
+Json shading_to_json(const Shading& l);
 Settings load_session(const std::string& path);
 // Writes atomically (a temporary file renamed); the volume and TF paths are stored relative to
 // the session's folder when they lie inside it.
