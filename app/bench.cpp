@@ -159,22 +159,14 @@ struct SceneSetup {
 
 // A generated 256^3 stand-in for the bonsai: smooth blobs and a shell, deterministic.
 Volume make_large_fallback() {
-  const int n = 256;
-  Volume v;
-  v.dims = {n, n, n};
-  v.data8.resize(v.voxel_count());
-  for (int z = 0; z < n; ++z)
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        double px = 2.0 * x / (n - 1) - 1, py = 2.0 * y / (n - 1) - 1, pz = 2.0 * z / (n - 1) - 1;
-        double r = std::sqrt(px * px + py * py + pz * pz);
-        double shell = std::exp(-std::pow((r - 0.7) / 0.03, 2));
-        double blobs = std::exp(-((px - 0.3) * (px - 0.3) + py * py + pz * pz) / 0.05) +
-                       0.8 * std::exp(-((px + 0.3) * (px + 0.3) + (py - 0.2) * (py - 0.2) + pz * pz) / 0.03);
-        double wave = 0.15 * (1 + std::sin(12 * px) * std::sin(12 * py) * std::sin(12 * pz)) * (r < 0.7);
-        double val = std::clamp(0.6 * shell + 0.9 * blobs + wave, 0.0, 1.0);
-        v.data8[v.index(x, y, z)] = uint8_t(std::lround(val * 255));
-      }
+  Volume v = sample_unit_cube(256, [](double px, double py, double pz) {
+    double r = std::sqrt(px * px + py * py + pz * pz);
+    double shell = std::exp(-std::pow((r - 0.7) / 0.03, 2));
+    double blobs = std::exp(-((px - 0.3) * (px - 0.3) + py * py + pz * pz) / 0.05) +
+                   0.8 * std::exp(-((px + 0.3) * (px + 0.3) + (py - 0.2) * (py - 0.2) + pz * pz) / 0.03);
+    double wave = 0.15 * (1 + std::sin(12 * px) * std::sin(12 * py) * std::sin(12 * pz)) * (r < 0.7);
+    return 0.6 * shell + 0.9 * blobs + wave;
+  });
   v.name = "generated-256";
   return v;
 }

@@ -106,10 +106,7 @@ Volume make_ramp_x(std::array<int, 3> dims, double v0, double v1, bool is16) {
   return v;
 }
 
-namespace {
-
-template <class F>
-Volume generate(const std::string& name, int n, F&& f) {
+Volume sample_unit_cube(int n, const std::function<double(double, double, double)>& f) {
   Volume v;
   v.dims = {n, n, n};
   v.data8.resize(v.voxel_count());
@@ -121,6 +118,13 @@ Volume generate(const std::string& name, int n, F&& f) {
         double val = std::clamp(f(px, py, pz), 0.0, 1.0);
         v.data8[v.index(x, y, z)] = uint8_t(std::lround(val * 255.0));
       }
+  return v;
+}
+
+namespace {
+
+Volume generate(const std::string& name, int n, const std::function<double(double, double, double)>& f) {
+  Volume v = sample_unit_cube(n, f);
   v.name = "builtin:" + name;
   return v;
 }

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -76,6 +77,9 @@ inline const char* kDefaultBuiltin = "knot";
 inline constexpr int kKnotSize = 128;
 
 // Test helpers that also serve as built-ins: a constant volume and a linear ramp along x.
+// An n^3 uint8 volume of f(x, y, z) at the grid points mapped onto [-1, 1]^3, clamped to
+// [0, 1] and scaled to 0..255 (the analytic built-ins, the bench's generated large scene).
+Volume sample_unit_cube(int n, const std::function<double(double, double, double)>& f);
 Volume make_constant(std::array<int, 3> dims, uint8_t value);
 Volume make_ramp_x(std::array<int, 3> dims, double v0, double v1, bool is16 = false);
 
