@@ -63,12 +63,21 @@ TEST(SummedTable, IsMonotoneAndScalesWithD) {
   }
 }
 
+// Every entry, every channel (a mutation check found a single wrong entry passing when only
+// every 17th was checked: docs/testing.md).
 TEST(SummedTable, ConstantTauIsALinearRamp) {
   BakeParams p;
   p.step = 0.5;
   BakedTables t = bake(test::constant_tf(0.5), p);
   double tau = std::log(2.0);
-  for (int i = 0; i < 256; i += 17) EXPECT_NEAR(t.summed[size_t(i)].a, i * tau * 0.5, 1e-4);
+  for (int i = 0; i < 256; ++i) {
+    const Rgba& e = t.summed[size_t(i)];
+    const double T = i * tau * 0.5;
+    EXPECT_NEAR(e.a, T, 1e-5 * T + 1e-7) << i;
+    EXPECT_NEAR(e.r, 1.0 * T, 1e-5 * T + 1e-7) << i;
+    EXPECT_NEAR(e.g, 0.5 * T, 1e-5 * T + 1e-7) << i;
+    EXPECT_NEAR(e.b, 0.25 * T, 1e-5 * T + 1e-7) << i;
+  }
 }
 
 TEST(PointTable, HoldsAlphaForTheStep) {
@@ -76,8 +85,12 @@ TEST(PointTable, HoldsAlphaForTheStep) {
   p.step = 0.9;
   BakedTables t = bake(test::constant_tf(0.5, 1, 0.5, 0.25), p);
   double alpha = 1 - std::exp(-std::log(2.0) * 0.9);
-  EXPECT_NEAR(t.point[100].a, alpha, 1e-6);
-  EXPECT_NEAR(t.point[100].g, 0.5 * alpha, 1e-6);
+  for (int i = 0; i < 256; ++i) {  // every entry (docs/testing.md)
+    EXPECT_NEAR(t.point[size_t(i)].a, alpha, 1e-6) << i;
+    EXPECT_NEAR(t.point[size_t(i)].r, alpha, 1e-6) << i;
+    EXPECT_NEAR(t.point[size_t(i)].g, 0.5 * alpha, 1e-6) << i;
+    EXPECT_NEAR(t.point[size_t(i)].b, 0.25 * alpha, 1e-6) << i;
+  }
 }
 
 TEST(Threshold, FoldsZeroIntoTheTablesBelowIt) {
