@@ -413,6 +413,38 @@ TEST(Camera, PerspectiveFramingFitsTheBoundingSphere) {
   EXPECT_EQ(covered2, 64 * 64);  // at zoom 2 the front face fills the view
 }
 
+// [SECTION] Gradients built by several threads
+
+// The shading layout and the magnitudes of a ramp big enough (2^20 voxels) to be built by
+// several threads in z slabs (prepared_volume.cpp): every voxel, faces included (one-sided
+// differences of a linear field are exact), holds its value and the one quantised normal; every
+// magnitude is the top. Here, not in shading_test, because this executable has the threads label
+// (the TSan pass).
+TEST(ShadingLayout, RampGradientsInEveryVoxel) {
+  Volume w;
+  w.dims = {64, 128, 128};
+  w.spacing = {1.0, 2.0, 0.5};
+  w.is16 = true, w.source_type = SampleType::u16;
+  w.data16.resize(w.voxel_count());
+  for (int z = 0; z < w.dims[2]; ++z)
+    for (int y = 0; y < w.dims[1]; ++y)
+      for (int x = 0; x < w.dims[0]; ++x) w.data16[w.index(x, y, z)] = uint16_t(100 + 3 * x + 2 * y + 5 * z);
+  auto pv = prepare(w);
+  const double g[3] = {3 / 1.0, 2 / 2.0, 5 / 0.5}, len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  uint64_t want_dir = 0;
+  for (int a = 0; a < 3; ++a) want_dir |= uint64_t(uint16_t(int16_t(std::lround(g[a] / len * 32767)))) << (16 * (a + 1));
+  const uint64_t* words = pv->shaded16();
+  const uint16_t* mags = pv->gradient_magnitude16();
+  EXPECT_NEAR(pv->gradient_magnitude_max(), len, 1e-9);
+  size_t bad = 0, bad_mag = 0;
+  for (size_t i = 0; i < w.voxel_count(); ++i) {
+    bad += words[i] != (want_dir | w.data16[i]);
+    bad_mag += mags[i] != 65535;
+  }
+  EXPECT_EQ(bad, 0u);
+  EXPECT_EQ(bad_mag, 0u);
+}
+
 // [SECTION] Ground truth
 
 TEST(Reference, ConvergesAsItsStepShrinks) {
