@@ -196,31 +196,38 @@ struct ConstantScene {
   std::shared_ptr<const PreparedVolume> pv = prepare(make_constant({17, 17, 17}, 120));
   TransferFunction tf = test::constant_tf(0.2, 0.9, 0.5, 0.3);
   Camera cam = orbit_camera(OrbitParams{.azimuth_deg = 20}, pv->volume().bounding_radius());
+
+  // fn(scene, options, name) for every ISA, method and gradient source (precomputed, cell) on a
+  // 16x16 image at d = 0.7; the options come unlit, with the ISA and the gradient budget set.
+  template <class Fn>
+  void for_each_case(Fn fn) const {
+    for (Isa isa : isas())
+      for (bool cell : {false, true})
+        for (Method m : kAllMethods) {
+          if (m == Method::reference && isa != Isa::scalar) continue;
+          const Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
+          RenderOptions o = opts(m, 16, 16);
+          o.isa = isa;
+          if (cell) o.gradient_budget = 0;
+          fn(s, o, std::string(isa_name(isa)) + " " + method_name(m) + (cell ? " cell gradients" : ""));
+        }
+  }
 };
 
 TEST(ShadingZeroGradient, AmbientOnly) {
   const ConstantScene c;
-  const auto& [pv, tf, cam] = c;
-  for (Isa isa : isas())
-    for (bool cell : {false, true})
-      for (Method m : kAllMethods) {
-        if (m == Method::reference && isa != Isa::scalar) continue;
-        Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
-        RenderOptions o = opts(m, 16, 16);
-        o.isa = isa;
-        const Frame unlit = test::render(s, cam, o);
-        o.shading = lit(0.3);
-        if (cell) o.gradient_budget = 0;
-        const Frame shaded = test::render(s, cam, o);
-        const std::string name = std::string(isa_name(isa)) + " " + method_name(m) + (cell ? " cell gradients" : "");
-        float worst = 0;
-        for (size_t i = 0; i < unlit.rgba.size(); ++i) {
-          ASSERT_TRUE(std::isfinite(shaded.rgba[i])) << name;
-          const float want = i % 4 == 3 ? unlit.rgba[i] : 0.3f * unlit.rgba[i];
-          worst = std::max(worst, std::abs(shaded.rgba[i] - want));
-        }
-        EXPECT_LT(worst, 1e-6f) << name;
-      }
+  c.for_each_case([&](const Scene& s, RenderOptions o, const std::string& name) {
+    const Frame unlit = test::render(s, c.cam, o);
+    o.shading = lit(0.3);
+    const Frame shaded = test::render(s, c.cam, o);
+    float worst = 0;
+    for (size_t i = 0; i < unlit.rgba.size(); ++i) {
+      ASSERT_TRUE(std::isfinite(shaded.rgba[i])) << name;
+      const float want = i % 4 == 3 ? unlit.rgba[i] : 0.3f * unlit.rgba[i];
+      worst = std::max(worst, std::abs(shaded.rgba[i] - want));
+    }
+    EXPECT_LT(worst, 1e-6f) << name;
+  });
 }
 
 // [SECTION] Gradient opacity: a known factor on the ramp, transparency where the gradient is zero
@@ -266,22 +273,13 @@ TEST(ShadingGradientOpacity, RampScalesTheExtinctionByTheKnownFactor) {
 
 TEST(ShadingGradientOpacity, ZeroGradientIsTransparentWhenLoIsPositive) {
   const ConstantScene c;
-  const auto& [pv, tf, cam] = c;
-  for (Isa isa : isas())
-    for (bool cell : {false, true})
-      for (Method m : kAllMethods) {
-        if (m == Method::reference && isa != Isa::scalar) continue;
-        Scene s = make_scene(pv, tf, m, 0.7, std::nullopt, std::nullopt, 256, true);
-        RenderOptions o = opts(m, 16, 16);
-        o.isa = isa;
-        o.shading = lit();
-        if (cell) o.gradient_budget = 0;
-        const std::string name = std::string(isa_name(isa)) + " " + method_name(m) + (cell ? " cell gradients" : "");
-        EXPECT_GT(test::render(s, cam, o).rgba[(8 * 16 + 8) * 4 + 3], 0.5f) << name;
-        o.shading.gradient_opacity = true, o.shading.gradient_lo = 0.5, o.shading.gradient_hi = 1;
-        const Frame f = test::render(s, cam, o);
-        for (float x : f.rgba) ASSERT_EQ(x, 0.0f) << name;
-      }
+  c.for_each_case([&](const Scene& s, RenderOptions o, const std::string& name) {
+    o.shading = lit();
+    EXPECT_GT(test::render(s, c.cam, o).rgba[(8 * 16 + 8) * 4 + 3], 0.5f) << name;
+    o.shading.gradient_opacity = true, o.shading.gradient_lo = 0.5, o.shading.gradient_hi = 1;
+    const Frame f = test::render(s, c.cam, o);
+    for (float x : f.rgba) ASSERT_EQ(x, 0.0f) << name;
+  });
 }
 
 TEST(ShadingGradientOpacity, ParseAndValidate) {
