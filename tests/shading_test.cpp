@@ -392,6 +392,21 @@ namespace {
 // Metric: max per-channel absolute difference. The issue allows 1/255; the kernels perform the
 // scalar loop's float operations in its order (as the unshaded ones), so 1e-6 is asserted.
 
+// `o` (scalar) against the same options on `isa`: within 1e-6 per channel, and bit-identical
+// with ESS on and off (failure images written under `name`). Returns the ISA's frame.
+Frame expect_isa_matches_scalar(const Scene& s, const Camera& cam, RenderOptions o, Isa isa, const std::string& name) {
+  const Frame want = test::render(s, cam, o);
+  o.isa = isa;
+  const Frame got = test::render(s, cam, o);
+  o.ess = false;
+  const Frame got_no_ess = test::render(s, cam, o);
+  const float diff = compare(got, want).max;
+  if (diff > 1e-6f) test::write_failure_images("shading_" + name, got, want);
+  EXPECT_LE(diff, 1e-6f) << name;
+  EXPECT_TRUE(identical(got, got_no_ess)) << name << " ESS on/off";
+  return got;
+}
+
 TEST(ShadingSimd, EveryIsaMatchesScalar) {
   const auto ml = prepare(make_builtin("marschner-lobb"));
   const auto ml16 = prepare(test::to_u16(make_builtin("marschner-lobb"), 5, 13));
@@ -416,17 +431,9 @@ TEST(ShadingSimd, EveryIsaMatchesScalar) {
           o.shading = lit();
           o.shading.segments = seg;
           if (vol == 1) o.shading.headlight = false, o.shading.light_azimuth = 120, o.shading.light_elevation = -20;
-          const Frame want = test::render(s, cam, o);
-          o.isa = isa;
-          const Frame got = test::render(s, cam, o);
-          o.ess = false;
-          const Frame got_no_ess = test::render(s, cam, o);
-          const std::string name = std::string(isa_name(isa)) + "_" + method_name(m) + "_" + std::to_string(vol) +
-                                   (seg == SegmentLighting::constant ? "_constant" : "");
-          const float diff = compare(got, want).max;
-          if (diff > 1e-6f) test::write_failure_images("shading_" + name, got, want);
-          EXPECT_LE(diff, 1e-6f) << name;
-          EXPECT_TRUE(identical(got, got_no_ess)) << name << " ESS on/off";
+          expect_isa_matches_scalar(s, cam, o, isa,
+                                    std::string(isa_name(isa)) + "_" + method_name(m) + "_" + std::to_string(vol) +
+                                        (seg == SegmentLighting::constant ? "_constant" : ""));
           ++tested;
         }
       }
@@ -467,17 +474,9 @@ TEST(ShadingSimd, GradientOpacityAndCellGradientsMatchScalar) {
           }
           if (v != go) o.gradient_budget = 0;
           if (v == cell_redundant) o.layout = Layout::redundant;
-          const Frame want = test::render(s, cam, o);
-          o.isa = isa;
-          const Frame got = test::render(s, cam, o);
-          o.ess = false;
-          const Frame got_no_ess = test::render(s, cam, o);
           const std::string name = std::string(isa_name(isa)) + "_" + method_name(m) + "_" + std::to_string(vol) +
                                    "_" + names[v];
-          const float diff = compare(got, want).max;
-          if (diff > 1e-6f) test::write_failure_images("shading_" + name, got, want);
-          EXPECT_LE(diff, 1e-6f) << name;
-          EXPECT_TRUE(identical(got, got_no_ess)) << name << " ESS on/off";
+          const Frame got = expect_isa_matches_scalar(s, cam, o, isa, name);
           if (v == go || v == cell_go) {  // the factor matters: the image without it differs
             o.shading.gradient_opacity = false;
             EXPECT_GT(compare(test::render(s, cam, o), got).max, 0.01f) << name;
