@@ -3,6 +3,7 @@
 // there must be no data race between editing and rendering, and the newest request must win.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 
@@ -165,6 +166,18 @@ TEST(VolumeLoader, LoadsInTheBackgroundAndReportsErrors) {
   ASSERT_TRUE(r);
   EXPECT_FALSE(r->volume);
   EXPECT_NE(r->error.find("/nonexistent/file.raw"), std::string::npos) << r->error;
+}
+
+TEST(VolumeLoader, ProgressKeepsMovingAfterTheRead) {
+  // The passes after the read (data window, histogram, default TF, prepare) each move the bar:
+  // it never goes back, ends at 1, and reports at least four values above the read's share.
+  std::vector<double> seen;
+  const LoadedVolume v = load_for_viewer("builtin:marschner-lobb", {}, [&](double f) { seen.push_back(f); });
+  ASSERT_TRUE(v.volume);
+  ASSERT_FALSE(seen.empty());
+  for (size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i], seen[i - 1]) << i;
+  EXPECT_EQ(seen.back(), 1.0);
+  EXPECT_GE(std::count_if(seen.begin(), seen.end(), [](double f) { return f > 0.35; }), 4);
 }
 
 TEST(VolumeLoader, GuessesRawOptionsFromTheFileName) {

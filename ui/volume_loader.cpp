@@ -39,18 +39,25 @@ std::vector<uint64_t> window_histogram(const Volume& v, DataWindow w, int max_bi
 }
 
 LoadedVolume load_for_viewer(const std::string& spec, RawOptions raw, const Progress& progress) {
+  // Each step's share of the bar, from one 512^3 uint16 load on the idle 2-core machine (read
+  // 485 ms, data window 128, histogram 257, default TF 299, prepare 235): the passes after the
+  // read took 65% of the time, and a bar that sat at the read's end for them looked stuck.
+  auto report = [&](double f) {
+    if (progress) progress(f);
+  };
   guess_raw_options(spec, raw);
-  Volume v = load_volume(spec, raw, [&](double f) {
-    if (progress) progress(0.9 * f);
-  });
+  Volume v = load_volume(spec, raw, [&](double f) { report(0.35 * f); });
   LoadedVolume out;
   out.spec = spec;
   out.raw = raw;
   out.window = default_window(v);
+  report(0.44);
   out.histogram = window_histogram(v, out.window);
+  report(0.62);
   out.default_tf = default_tf(v);
+  report(0.83);
   out.volume = std::make_shared<PreparedVolume>(std::move(v));
-  if (progress) progress(1.0);
+  report(1.0);
   return out;
 }
 
