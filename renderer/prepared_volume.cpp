@@ -70,16 +70,45 @@ void* layout_buffer(size_t bytes) {
   return p;
 }
 
+// fn(part, z0, z1) over `parts` slabs of the z slices [0, nz) side by side, one thread each
+// (the calling thread takes the first): the gradients of a 256^3 volume took 0.9 s on one core,
+// paid by the first shaded frame, and bonsai's redundant layout 0.1 s, paid by the first view.
+// Each voxel's arithmetic is unchanged, so the result is the same.
+int slab_parts(const Volume& v) {
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const bool big = v.voxel_count() >= (size_t(1) << 20);  // below, a thread costs more than it saves
+  return big ? int(std::min({hw, 8u, unsigned(std::max(1, v.dims[2] - 1))})) : 1;
+}
+template <class Fn>
+void for_each_slab(int nz, int parts, Fn fn) {
+  auto run = [&](int p) { fn(p, int(int64_t(nz) * p / parts), int(int64_t(nz) * (p + 1) / parts)); };
+  std::vector<std::thread> threads;
+  int started = 1;
+  try {
+    for (; started < parts; ++started) threads.emplace_back(run, started);
+  } catch (const std::system_error&) {  // no more threads: this one takes the rest
+  }
+  for (int p = started; p < parts; ++p) run(p);
+  run(0);
+  for (std::thread& t : threads) t.join();
+}
+
+// emit(cell, corners) for every cell, in slabs of cell slices on several threads (disjoint
+// cells): cell (x, y, z) is number (z (ny - 1) + y) (nx - 1) + x.
 template <class T, class Out>
 void build_redundant(const Volume& v, const std::vector<T>& src, Out emit) {
   const int nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
-  for (int z = 0; z + 1 < nz; ++z)
-    for (int y = 0; y + 1 < ny; ++y)
-      for (int x = 0; x + 1 < nx; ++x) {
-        T c[8];
-        for (int k = 0; k < 8; ++k) c[k] = src[v.index(x + (k & 1), y + ((k >> 1) & 1), z + (k >> 2))];
-        emit(c);
-      }
+  if (nx < 2 || ny < 2 || nz < 2) return;
+  for_each_slab(nz - 1, slab_parts(v), [&](int, int z0, int z1) {
+    size_t cell = (size_t(z0) * size_t(ny - 1)) * size_t(nx - 1);
+    for (int z = z0; z < z1; ++z)
+      for (int y = 0; y + 1 < ny; ++y)
+        for (int x = 0; x + 1 < nx; ++x) {
+          T c[8];
+          for (int k = 0; k < 8; ++k) c[k] = src[v.index(x + (k & 1), y + ((k >> 1) & 1), z + (k >> 2))];
+          emit(cell++, c);
+        }
+  });
 }
 
 }  // namespace
@@ -91,10 +120,10 @@ const uint64_t* PreparedVolume::redundant8() const {
   std::call_once(redundant_once_, [&] {
     red8_.reset(static_cast<uint64_t*>(layout_buffer(redundant_bytes())));
     uint64_t* out = red8_.get();
-    build_redundant(volume_, volume_.data8, [&](const uint8_t* c) {
+    build_redundant(volume_, volume_.data8, [&](size_t cell, const uint8_t* c) {
       uint64_t w = 0;
       for (int k = 0; k < 8; ++k) w |= uint64_t(c[k]) << (8 * k);
-      *out++ = w;
+      out[cell] = w;
     });
   });
   return red8_.get();
@@ -105,7 +134,7 @@ const uint16_t* PreparedVolume::redundant16() const {
   std::call_once(redundant_once_, [&] {
     red16_.reset(static_cast<uint16_t*>(layout_buffer(redundant_bytes())));
     uint16_t* out = red16_.get();
-    build_redundant(volume_, volume_.data16, [&](const uint16_t* c) { out = std::copy(c, c + 8, out); });
+    build_redundant(volume_, volume_.data16, [&](size_t cell, const uint16_t* c) { std::copy(c, c + 8, out + 8 * cell); });
   });
   return red16_.get();
 }
@@ -140,34 +169,11 @@ void for_each_gradient(const Volume& v, const std::vector<T>& src, int z0, int z
       }
 }
 
-// fn(part, z0, z1) over `parts` slabs of z slices side by side, one thread each (the calling
-// thread takes the first): the gradients of a 256^3 volume took 0.9 s on one core, paid by the
-// first shaded frame. Each voxel's arithmetic is unchanged, so the result is the same.
-int gradient_parts(const Volume& v) {
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const bool big = v.voxel_count() >= (size_t(1) << 20);  // below, a thread costs more than it saves
-  return big ? int(std::min({hw, 8u, unsigned(v.dims[2])})) : 1;
-}
-template <class Fn>
-void for_each_slab(const Volume& v, int parts, Fn fn) {
-  const int nz = v.dims[2];
-  auto run = [&](int p) { fn(p, int(int64_t(nz) * p / parts), int(int64_t(nz) * (p + 1) / parts)); };
-  std::vector<std::thread> threads;
-  int started = 1;
-  try {
-    for (; started < parts; ++started) threads.emplace_back(run, started);
-  } catch (const std::system_error&) {  // no more threads: this one takes the rest
-  }
-  for (int p = started; p < parts; ++p) run(p);
-  run(0);
-  for (std::thread& t : threads) t.join();
-}
-
 // The gradients normalised and quantised to `scale` (127 or 32767); emit(index, stored value,
 // qx, qy, qz), from several threads at once (disjoint indices).
 template <class T, class Emit>
 void build_gradients(const Volume& v, const std::vector<T>& src, float scale, Emit emit) {
-  for_each_slab(v, gradient_parts(v), [&](int, int z0, int z1) {
+  for_each_slab(v.dims[2], slab_parts(v), [&](int, int z0, int z1) {
     for_each_gradient(v, src, z0, z1, [&](size_t i, const double g[3]) {
       const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
       int q[3] = {0, 0, 0};
@@ -183,15 +189,15 @@ template <class T>
 void build_magnitudes(const Volume& v, const std::vector<T>& src, uint16_t* out, double& max_out) {
   const double unit = std::abs(v.value_scale);
   auto mag = [&](const double g[3]) { return std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * unit; };
-  const int parts = gradient_parts(v);
+  const int parts = slab_parts(v);
   std::vector<double> tops(size_t(parts), 0.0);
-  for_each_slab(v, parts, [&](int p, int z0, int z1) {
+  for_each_slab(v.dims[2], parts, [&](int p, int z0, int z1) {
     double& top = tops[size_t(p)];
     for_each_gradient(v, src, z0, z1, [&](size_t, const double g[3]) { top = std::max(top, mag(g)); });
   });
   const double top = *std::max_element(tops.begin(), tops.end());
   const double q = top > 0 ? 65535.0 / top : 0.0;
-  for_each_slab(v, parts, [&](int, int z0, int z1) {
+  for_each_slab(v.dims[2], parts, [&](int, int z0, int z1) {
     for_each_gradient(v, src, z0, z1, [&](size_t i, const double g[3]) { out[i] = uint16_t(std::lround(mag(g) * q)); });
   });
   max_out = top;

@@ -3,6 +3,7 @@
 // convergence.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 
@@ -304,34 +305,38 @@ TEST(Layout, RedundantAndPlainAreBitIdentical) {
 // The redundant layout itself: every cell holds its 8 corners in the documented order
 // (000, 100, 010, 110, 001, 101, 011, 111), for 8- and 16-bit samples, with odd dimensions so
 // that a row or slice stride of the cells (n - 1) is not a multiple of anything convenient;
-// the buffer is aligned for the kernels' loads and exactly redundant_bytes() long.
+// the buffer is aligned for the kernels' loads and exactly redundant_bytes() long. The second
+// size (over 2^20 voxels) is built by several threads in slabs of cell slices (the TSan pass
+// runs this test): a slab boundary off by one would leave or overwrite a cell.
 TEST(Layout, RedundantCellsHoldTheirEightCornersInOrder) {
-  for (bool is16 : {false, true}) {
-    Volume v = make_constant({7, 5, 4}, 0);
-    if (is16) v.is16 = true, v.data16.assign(v.voxel_count(), 0), v.data8.clear();
-    for (size_t i = 0; i < v.voxel_count(); ++i) {
-      const uint32_t value = uint32_t(i * 37 % (is16 ? 65521 : 251));
-      if (is16) v.data16[i] = uint16_t(value);
-      else v.data8[i] = uint8_t(value);
-    }
-    const Volume copy = v;
-    PreparedVolume pv(std::move(v));
-    const int cx = copy.dims[0] - 1, cy = copy.dims[1] - 1, cz = copy.dims[2] - 1;
-    EXPECT_EQ(pv.redundant_bytes(), size_t(cx) * cy * cz * 8 * (is16 ? 2 : 1));
-    const void* base = is16 ? static_cast<const void*>(pv.redundant16()) : static_cast<const void*>(pv.redundant8());
-    EXPECT_EQ(reinterpret_cast<uintptr_t>(base) % 64, 0u);
-    for (int z = 0; z < cz; ++z)
-      for (int y = 0; y < cy; ++y)
-        for (int x = 0; x < cx; ++x) {
-          const size_t cell = (size_t(z) * cy + y) * cx + x;
-          for (int k = 0; k < 8; ++k) {
-            const uint32_t want = copy.stored(copy.index(x + (k & 1), y + (k >> 1 & 1), z + (k >> 2)));
-            const uint32_t got = is16 ? pv.redundant16()[cell * 8 + k]
-                                      : uint32_t(pv.redundant8()[cell] >> (8 * k) & 0xFF);
-            ASSERT_EQ(got, want) << (is16 ? "uint16" : "uint8") << " cell " << x << "," << y << "," << z
-                                 << " corner " << k;
+  for (const std::array<int, 3> dims : {std::array<int, 3>{7, 5, 4}, std::array<int, 3>{129, 101, 83}}) {
+    for (bool is16 : {false, true}) {
+      Volume v = make_constant(dims, 0);
+      if (is16) v.is16 = true, v.data16.assign(v.voxel_count(), 0), v.data8.clear();
+      for (size_t i = 0; i < v.voxel_count(); ++i) {
+        const uint32_t value = uint32_t(i * 37 % (is16 ? 65521 : 251));
+        if (is16) v.data16[i] = uint16_t(value);
+        else v.data8[i] = uint8_t(value);
+      }
+      const Volume copy = v;
+      PreparedVolume pv(std::move(v));
+      const int cx = copy.dims[0] - 1, cy = copy.dims[1] - 1, cz = copy.dims[2] - 1;
+      EXPECT_EQ(pv.redundant_bytes(), size_t(cx) * cy * cz * 8 * (is16 ? 2 : 1));
+      const void* base = is16 ? static_cast<const void*>(pv.redundant16()) : static_cast<const void*>(pv.redundant8());
+      EXPECT_EQ(reinterpret_cast<uintptr_t>(base) % 64, 0u);
+      for (int z = 0; z < cz; ++z)
+        for (int y = 0; y < cy; ++y)
+          for (int x = 0; x < cx; ++x) {
+            const size_t cell = (size_t(z) * cy + y) * cx + x;
+            for (int k = 0; k < 8; ++k) {
+              const uint32_t want = copy.stored(copy.index(x + (k & 1), y + (k >> 1 & 1), z + (k >> 2)));
+              const uint32_t got = is16 ? pv.redundant16()[cell * 8 + k]
+                                        : uint32_t(pv.redundant8()[cell] >> (8 * k) & 0xFF);
+              ASSERT_EQ(got, want) << (is16 ? "uint16" : "uint8") << " cell " << x << "," << y << "," << z
+                                   << " corner " << k;
+            }
           }
-        }
+    }
   }
 }
 
