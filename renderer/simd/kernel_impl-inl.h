@@ -1,5 +1,5 @@
 // The SIMD tile kernel, written once and compiled per ISA: kernel_<isa>.cpp includes a vector
-// wrapper (vec_<isa>.h: F/I/M types of W lanes, gathers, rows8) and then this file, inside
+// wrapper (vec_<isa>.h: F/I/M types of W lanes, gathers, table quads) and then this file, inside
 // namespace tauview::simd_<isa>. No include guard on purpose.
 //
 // [SECTION] Constants and sampling (kernel.h sample_at, lane-parallel, same float operations)
@@ -141,13 +141,25 @@ inline constexpr uint64_t kPrefetchBytes = 8ull << 20;  // redundant volumes abo
 
 // [SECTION] Classification helpers
 
+// Table reads in quads (vec_<isa>.h quad_at, spread, transpose_quads): each lane's entries are
+// lerped where they lie, 4 channels per quad register, and one in-lane 4x4 transpose turns the
+// results into channel vectors. The same float operations per lane as the scalar table_lerp()
+// (a + f (b - a)), so the same bits; until 2026-12-18 the kernels transposed each lane's two
+// raw entries first (rows8: an 8x8 transpose, 24 shuffles per table row on AVX2).
+template <int l>
+__attribute__((always_inline)) inline F quad_lerp(const float* t, const int* ix, int off, F f) {
+  return lerpv(quad_at<l>(t, ix, off), quad_at<l>(t, ix, off + 4), spread<l>(f));
+}
+
 // table_lerp() at coordinate u for each lane: out = {r, g, b, a}.
 __attribute__((always_inline)) inline void table_lerp_v(const float* t, I size2, F u, F out[4]) {
-  I i = imin(trunc_i(u), size2);
-  F f = u - to_f(i);
-  F r[8];
-  rows8(t, i, r);
-  for (int c = 0; c < 4; ++c) out[c] = lerpv(r[c], r[c + 4], f);
+  const I i = imin(trunc_i(u), size2);
+  const F f = u - to_f(i);
+  alignas(64) int ix[W];
+  store_lanes(ix, i);
+  out[0] = quad_lerp<0>(t, ix, 0, f), out[1] = quad_lerp<1>(t, ix, 0, f);
+  out[2] = quad_lerp<2>(t, ix, 0, f), out[3] = quad_lerp<3>(t, ix, 0, f);
+  transpose_quads(out);
 }
 
 // One sample's summed-table read, kept for the next segment: every sample is the current end
@@ -157,12 +169,20 @@ __attribute__((always_inline)) inline void table_lerp_v(const float* t, I size2,
 struct SummedRead {
   F T[4], D[4];
 };
+template <int l>
+__attribute__((always_inline)) inline void summed_quad(const float* t, const int* ix, F f, SummedRead& out) {
+  const F a = quad_at<l>(t, ix, 0), b = quad_at<l>(t, ix, 4);
+  out.D[l] = b - a;
+  out.T[l] = a + spread<l>(f) * out.D[l];  // lerpv(a, b, f)
+}
 __attribute__((always_inline)) inline void summed_read_v(const float* summed, I size2, F u, SummedRead& out) {
   const I i = imin(trunc_i(u), size2);
   const F f = u - to_f(i);
-  F r[8];
-  rows8(summed, i, r);
-  for (int c = 0; c < 4; ++c) out.T[c] = lerpv(r[c], r[c + 4], f), out.D[c] = r[c + 4] - r[c];
+  alignas(64) int ix[W];
+  store_lanes(ix, i);
+  summed_quad<0>(summed, ix, f, out), summed_quad<1>(summed, ix, f, out);
+  summed_quad<2>(summed, ix, f, out), summed_quad<3>(summed, ix, f, out);
+  transpose_quads(out.T), transpose_quads(out.D);
 }
 
 // preint_average() of kernel.h from the reads of both ends (p: previous sample, c: current): the same
@@ -230,11 +250,18 @@ inline FullCell full_cell_v(F s_front, F s_back, I size2, I vsize) {
   const I i = imin(trunc_i(s_front), size2), j = imin(trunc_i(s_back), size2);
   return {i * vsize + j, s_front - to_f(i), s_back - to_f(j)};
 }
-__attribute__((always_inline)) inline void full_lerp_v(const float* t, const FullCell& q, I vsize, F e[4]) {
-  F r0[8], r1[8];
-  rows8(t, q.row, r0);
-  rows8(t, q.row + vsize, r1);
-  for (int ch = 0; ch < 4; ++ch) e[ch] = lerpv(lerpv(r0[ch], r0[ch + 4], q.fj), lerpv(r1[ch], r1[ch + 4], q.fj), q.fi);
+// Bilinear per lane as the scalar full_lookup(): the two rows' lerps by fj, then by fi.
+template <int l>
+__attribute__((always_inline)) inline F full_quad(const float* t, const int* ix, int row, F fi, F fj) {
+  return lerpv(quad_lerp<l>(t, ix, 0, fj), quad_lerp<l>(t, ix, row, fj), spread<l>(fi));
+}
+__attribute__((always_inline)) inline void full_lerp_v(const float* t, const FullCell& q, int size, F e[4]) {
+  alignas(64) int ix[W];
+  store_lanes(ix, q.row);
+  const int row = 4 * size;  // floats
+  e[0] = full_quad<0>(t, ix, row, q.fi, q.fj), e[1] = full_quad<1>(t, ix, row, q.fi, q.fj);
+  e[2] = full_quad<2>(t, ix, row, q.fi, q.fj), e[3] = full_quad<3>(t, ix, row, q.fi, q.fj);
+  transpose_quads(e);
 }
 
 // classify_segment()'s alpha of a pre-integrated segment of optical depth x, by method
@@ -653,7 +680,7 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
           if constexpr (Mth == Method::preint_full) {
             // full_lookup(): front = previous sample (rows), back = current (columns).
             F e[4];
-            full_lerp_v(kt.full, full_cell_v(s_prev, s, size2, vsize), vsize, e);
+            full_lerp_v(kt.full, full_cell_v(s_prev, s, size2, vsize), kt.size, e);
             acc.add(m, e[0], e[1], e[2], e[3]);
           } else {
             if (!prev_read) summed_read_v(kt.summed, size2, s_prev, rp);

@@ -94,27 +94,27 @@ inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
   hi.v = _mm256_permute2x128_si256(a, b, 0x31);
 }
 
-// out[c][lane] = t[4 idx[lane] + c], c < 8: one 32-byte row load per lane and an 8x8 transpose.
-// Always inlined: a call (GCC stopped inlining it once run_tile grew) cost 10% of a frame.
-__attribute__((always_inline)) inline void rows8(const float* t, I idx, F out[8]) {
-  alignas(32) int ix[8];
+// Stores the lanes of idx for scalar use. The empty asm tells the compiler that ix may have
+// changed, so it reads the indices back with plain loads instead of extracting each lane from
+// the register (vmovd/vpextrd, shuffle uops).
+inline void store_lanes(int (&ix)[W], I idx) {
   istore(ix, idx);
-  __m256 r[8];
-  for (int l = 0; l < 8; ++l) r[l] = _mm256_loadu_ps(t + 4 * ix[l]);
-  __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
-  __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
-  __m256 t4 = _mm256_unpacklo_ps(r[4], r[5]), t5 = _mm256_unpackhi_ps(r[4], r[5]);
-  __m256 t6 = _mm256_unpacklo_ps(r[6], r[7]), t7 = _mm256_unpackhi_ps(r[6], r[7]);
-  __m256 u0 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0));
-  __m256 u1 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
-  __m256 u2 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0));
-  __m256 u3 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2));
-  __m256 u4 = _mm256_shuffle_ps(t4, t6, _MM_SHUFFLE(1, 0, 1, 0));
-  __m256 u5 = _mm256_shuffle_ps(t4, t6, _MM_SHUFFLE(3, 2, 3, 2));
-  __m256 u6 = _mm256_shuffle_ps(t5, t7, _MM_SHUFFLE(1, 0, 1, 0));
-  __m256 u7 = _mm256_shuffle_ps(t5, t7, _MM_SHUFFLE(3, 2, 3, 2));
-  out[0].v = _mm256_permute2f128_ps(u0, u4, 0x20), out[4].v = _mm256_permute2f128_ps(u0, u4, 0x31);
-  out[1].v = _mm256_permute2f128_ps(u1, u5, 0x20), out[5].v = _mm256_permute2f128_ps(u1, u5, 0x31);
-  out[2].v = _mm256_permute2f128_ps(u2, u6, 0x20), out[6].v = _mm256_permute2f128_ps(u2, u6, 0x31);
-  out[3].v = _mm256_permute2f128_ps(u3, u7, 0x20), out[7].v = _mm256_permute2f128_ps(u3, u7, 0x31);
+  asm volatile("" : "+m"(ix));
+}
+
+// Table rows in quads (kernel_impl-inl.h, table_lerp_v and friends): quad register l holds the
+// 4 floats of lanes l and l + 4 (one 128-bit half each), at t + 4 ix[lane] + off; spread<l>
+// gives each half its lane's value of f; transpose_quads turns the 4 quad registers (lanes'
+// entries, channels in order) into the 4 channels' W-lane vectors. Lerping table entries per
+// lane before one in-lane 4x4 transpose takes 8 shuffles where rows8's 8x8 transpose took 24.
+template <int l> __attribute__((always_inline)) inline F quad_at(const float* t, const int* ix, int off) {
+  return {_mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(t + 4 * ix[l] + off)),
+                               _mm_loadu_ps(t + 4 * ix[l + 4] + off), 1)};
+}
+template <int l> __attribute__((always_inline)) inline F spread(F f) { return {_mm256_permute_ps(f.v, l * 0x55)}; }
+__attribute__((always_inline)) inline void transpose_quads(F r[4]) {
+  const __m256 t0 = _mm256_unpacklo_ps(r[0].v, r[1].v), t1 = _mm256_unpackhi_ps(r[0].v, r[1].v);
+  const __m256 t2 = _mm256_unpacklo_ps(r[2].v, r[3].v), t3 = _mm256_unpackhi_ps(r[2].v, r[3].v);
+  r[0].v = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0)), r[1].v = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
+  r[2].v = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0)), r[3].v = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2));
 }

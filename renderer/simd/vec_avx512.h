@@ -92,33 +92,19 @@ inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) { load64_lanes<8>(p
 // Two adjacent 32-bit words per lane: lo = p[idx], hi = p[idx + 1].
 inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) { load64_lanes<4>(p, idx, lo, hi); }
 
-// Loads each lane's 8 consecutive floats at t + 4 idx (table entries idx and idx+1, 32 bytes)
-// and transposes them: out[c][lane] = t[4 idx[lane] + c]. Cheaper than 8 float gathers.
-// Always inlined: a call (GCC stopped inlining it once run_tile grew) cost 10% of a frame.
-__attribute__((always_inline)) inline void rows8(const float* t, I idx, F out[8]) {
-  alignas(64) int ix[16];
-  store_lanes(ix, idx);
-  __m512 r[8];
-  for (int l = 0; l < 8; ++l)
-    r[l] = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(t + 4 * ix[l])),
-                              _mm256_loadu_ps(t + 4 * ix[l + 8]), 1);
-  __m512 t0 = _mm512_unpacklo_ps(r[0], r[1]), t1 = _mm512_unpackhi_ps(r[0], r[1]);
-  __m512 t2 = _mm512_unpacklo_ps(r[2], r[3]), t3 = _mm512_unpackhi_ps(r[2], r[3]);
-  __m512 t4 = _mm512_unpacklo_ps(r[4], r[5]), t5 = _mm512_unpackhi_ps(r[4], r[5]);
-  __m512 t6 = _mm512_unpacklo_ps(r[6], r[7]), t7 = _mm512_unpackhi_ps(r[6], r[7]);
-  __m512 u0 = _mm512_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0));
-  __m512 u1 = _mm512_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
-  __m512 u2 = _mm512_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0));
-  __m512 u3 = _mm512_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2));
-  __m512 u4 = _mm512_shuffle_ps(t4, t6, _MM_SHUFFLE(1, 0, 1, 0));
-  __m512 u5 = _mm512_shuffle_ps(t4, t6, _MM_SHUFFLE(3, 2, 3, 2));
-  __m512 u6 = _mm512_shuffle_ps(t5, t7, _MM_SHUFFLE(1, 0, 1, 0));
-  __m512 u7 = _mm512_shuffle_ps(t5, t7, _MM_SHUFFLE(3, 2, 3, 2));
-  // 128-bit chunk q of u_c holds column c (q even) or c+4 (q odd) of rows 4(q/2 ? 2 : 0)...
-  const __m512i lo = _mm512_setr_epi32(0, 1, 2, 3, 16, 17, 18, 19, 8, 9, 10, 11, 24, 25, 26, 27);
-  const __m512i hi = _mm512_setr_epi32(4, 5, 6, 7, 20, 21, 22, 23, 12, 13, 14, 15, 28, 29, 30, 31);
-  out[0].v = _mm512_permutex2var_ps(u0, lo, u4), out[4].v = _mm512_permutex2var_ps(u0, hi, u4);
-  out[1].v = _mm512_permutex2var_ps(u1, lo, u5), out[5].v = _mm512_permutex2var_ps(u1, hi, u5);
-  out[2].v = _mm512_permutex2var_ps(u2, lo, u6), out[6].v = _mm512_permutex2var_ps(u2, hi, u6);
-  out[3].v = _mm512_permutex2var_ps(u3, lo, u7), out[7].v = _mm512_permutex2var_ps(u3, hi, u7);
+// Table rows in quads (see vec_avx2.h): quad register l holds lanes l, l + 4, l + 8 and l + 12,
+// one 128-bit chunk each; spread and the 4x4 transposes work within the chunks.
+template <int l> __attribute__((always_inline)) inline F quad_at(const float* t, const int* ix, int off) {
+  const __m256 lo = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(t + 4 * ix[l] + off)),
+                                         _mm_loadu_ps(t + 4 * ix[l + 4] + off), 1);
+  const __m256 hi = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(t + 4 * ix[l + 8] + off)),
+                                         _mm_loadu_ps(t + 4 * ix[l + 12] + off), 1);
+  return {_mm512_insertf32x8(_mm512_castps256_ps512(lo), hi, 1)};
+}
+template <int l> __attribute__((always_inline)) inline F spread(F f) { return {_mm512_permute_ps(f.v, l * 0x55)}; }
+__attribute__((always_inline)) inline void transpose_quads(F r[4]) {
+  const __m512 t0 = _mm512_unpacklo_ps(r[0].v, r[1].v), t1 = _mm512_unpackhi_ps(r[0].v, r[1].v);
+  const __m512 t2 = _mm512_unpacklo_ps(r[2].v, r[3].v), t3 = _mm512_unpackhi_ps(r[2].v, r[3].v);
+  r[0].v = _mm512_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0)), r[1].v = _mm512_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
+  r[2].v = _mm512_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0)), r[3].v = _mm512_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2));
 }

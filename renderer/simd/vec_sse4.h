@@ -86,17 +86,13 @@ inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
   hi.v = _mm_setr_epi32(int(p0[1]), int(p1[1]), int(p2[1]), int(p3[1]));
 }
 
-// out[c][lane] = t[4 idx[lane] + c], c < 8: two 16-byte loads per lane and two 4x4 transposes.
-// Always inlined: a call (GCC stopped inlining it once run_tile grew) cost 10% of a frame.
-__attribute__((always_inline)) inline void rows8(const float* t, I idx, F out[8]) {
-  alignas(16) int ix[4];
+inline void store_lanes(int (&ix)[W], I idx) {
   istore(ix, idx);
-  __m128 a0 = _mm_loadu_ps(t + 4 * ix[0]), b0 = _mm_loadu_ps(t + 4 * ix[0] + 4);
-  __m128 a1 = _mm_loadu_ps(t + 4 * ix[1]), b1 = _mm_loadu_ps(t + 4 * ix[1] + 4);
-  __m128 a2 = _mm_loadu_ps(t + 4 * ix[2]), b2 = _mm_loadu_ps(t + 4 * ix[2] + 4);
-  __m128 a3 = _mm_loadu_ps(t + 4 * ix[3]), b3 = _mm_loadu_ps(t + 4 * ix[3] + 4);
-  _MM_TRANSPOSE4_PS(a0, a1, a2, a3);
-  _MM_TRANSPOSE4_PS(b0, b1, b2, b3);
-  out[0].v = a0, out[1].v = a1, out[2].v = a2, out[3].v = a3;
-  out[4].v = b0, out[5].v = b1, out[6].v = b2, out[7].v = b3;
+  asm volatile("" : "+m"(ix));
 }
+
+// Table rows in quads (see vec_avx2.h): quad register l is lane l's 4 floats at
+// t + 4 ix[l] + off.
+template <int l> __attribute__((always_inline)) inline F quad_at(const float* t, const int* ix, int off) { return {_mm_loadu_ps(t + 4 * ix[l] + off)}; }
+template <int l> __attribute__((always_inline)) inline F spread(F f) { return {_mm_shuffle_ps(f.v, f.v, l * 0x55)}; }
+__attribute__((always_inline)) inline void transpose_quads(F r[4]) { _MM_TRANSPOSE4_PS(r[0].v, r[1].v, r[2].v, r[3].v); }
