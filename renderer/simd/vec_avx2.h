@@ -64,18 +64,41 @@ template <int Scale> inline I gather32(const void* p, I idx) {
   return {_mm256_i32gather_epi32(static_cast<const int*>(p), idx.v, Scale)};
 }
 
-inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) {
-  const long long* q = reinterpret_cast<const long long*>(p);
-  __m256i a = _mm256_i32gather_epi64(q, _mm256_castsi256_si128(idx.v), 8);
-  __m256i b = _mm256_i32gather_epi64(q, _mm256_extracti128_si256(idx.v, 1), 8);
-  const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
-  a = _mm256_permutevar8x32_epi32(a, split);  // [lo of lanes 0-3 | hi of lanes 0-3]
-  b = _mm256_permutevar8x32_epi32(b, split);
-  lo.v = _mm256_permute2x128_si256(a, b, 0x20);
-  hi.v = _mm256_permute2x128_si256(a, b, 0x31);
+// Stores the lanes of idx for scalar use. The empty asm tells the compiler that ix may have
+// changed, so it reads the indices back with plain loads instead of extracting each lane from
+// the register (vmovd/vpextrd, shuffle uops).
+inline void store_lanes(int (&ix)[W], I idx) {
+  istore(ix, idx);
+  asm volatile("" : "+m"(ix));
 }
 
+// One 64-bit word per lane at byte offset Scale * idx from p: lo = bits 0-31 of each lane's
+// word, hi = bits 32-63. Eight scalar loads, paired into the 128-bit halves [w0 w1 | w4 w5] and
+// [w2 w3 | w6 w7] so that two in-lane shuffles split them (no lane-crossing permutes).
+template <int Scale>
+inline void load64_lanes(const void* p, I idx, I& lo, I& hi) {
+  alignas(32) int ix[8];
+  store_lanes(ix, idx);
+  const char* b = static_cast<const char*>(p);
+  auto w = [&](int l) {
+    long long v;
+    __builtin_memcpy(&v, b + size_t(unsigned(ix[l])) * Scale, 8);
+    return v;
+  };
+  auto two = [&](int l0, int l1) { return _mm_insert_epi64(_mm_cvtsi64_si128(w(l0)), w(l1), 1); };
+  const __m256 a = _mm256_castsi256_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(two(0, 1)), two(4, 5), 1));
+  const __m256 c = _mm256_castsi256_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(two(2, 3)), two(6, 7), 1));
+  lo.v = _mm256_castps_si256(_mm256_shuffle_ps(a, c, _MM_SHUFFLE(2, 0, 2, 0)));
+  hi.v = _mm256_castps_si256(_mm256_shuffle_ps(a, c, _MM_SHUFFLE(3, 1, 3, 1)));
+}
+
+// Scalar loads rather than two vpgatherdq (AMD's gathers are microcoded, as AVX-512's
+// gather64 found): Table 1 preint-full d = 0.9 on the redundant layout 10% faster per frame.
+inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) { load64_lanes<8>(p, idx, lo, hi); }
+
 // Two adjacent 32-bit words per lane: lo = p[idx], hi = p[idx + 1] (p: 32-bit words).
+// Kept as it was (istore, lane-crossing permutes): load64_lanes<4> measured no faster for the
+// shaded frames.
 inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
   alignas(32) int ix[8];
   istore(ix, idx);
@@ -92,14 +115,6 @@ inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
   b = _mm256_permutevar8x32_epi32(b, split);
   lo.v = _mm256_permute2x128_si256(a, b, 0x20);
   hi.v = _mm256_permute2x128_si256(a, b, 0x31);
-}
-
-// Stores the lanes of idx for scalar use. The empty asm tells the compiler that ix may have
-// changed, so it reads the indices back with plain loads instead of extracting each lane from
-// the register (vmovd/vpextrd, shuffle uops).
-inline void store_lanes(int (&ix)[W], I idx) {
-  istore(ix, idx);
-  asm volatile("" : "+m"(ix));
 }
 
 // Table rows in quads (kernel_impl-inl.h, table_lerp_v and friends): quad register l holds the
