@@ -88,6 +88,11 @@ struct BakedTables {
   //   S_lit = S_f (alpha - alpha_back) + S_b alpha_back.
   // Same memory as `full`; a constant I gives back `full` exactly.
   std::vector<Rgba> full_back;
+  // The two interleaved for the SIMD kernels, beside them when both are built: entry
+  // [2 (front * size + back)] is full's, the next one full_back's, so that a shaded segment's
+  // four bilinear corners of both tables lie in two runs of 64 bytes instead of four of 32 (2x
+  // the memory of `full`).
+  std::vector<Rgba> full_lit;
   // Shading (interpolated pre-integrated lighting, Lum et al. 2004): the first moment of the
   // summed table, {M_r, M_g, M_b, M_T}(u) = d * integral_0^u s {c tau, tau}(s) ds, with the
   // threshold's zeros as in `summed`. Empty unless BakeParams::moments.

@@ -369,6 +369,30 @@ TEST(FullTable, BakedDiagonalIsTheTfAtTheEntry) {
   }
 }
 
+TEST(FullTable, LitCopyInterleavesBothTablesEntryForEntry) {
+  // The SIMD kernels read shaded preint-full's two tables from full_lit: entry 2 e is full[e],
+  // 2 e + 1 is full_back[e], bit for bit (a swapped pair or an off-by-one row would light
+  // every segment wrongly). Only with both tables; neither alone builds it.
+  TransferFunction tf;
+  tf.opacity = {{0, 0}, {90, 0.2}, {160, 0.9}, {255, 0.4}};
+  tf.color = {{0, 1, 0, 0}, {128, 0.1, 0.9, 0.3}, {255, 0.2, 0.3, 1}};
+  BakeParams p;
+  p.full_table = p.full_back_table = true;
+  p.threshold = 20.0;
+  const BakedTables t = bake(tf, p);
+  ASSERT_EQ(t.full_lit.size(), 2 * t.full.size());
+  for (size_t e = 0; e < t.full.size(); ++e) {
+    const Rgba &a = t.full_lit[2 * e], &b = t.full_lit[2 * e + 1];
+    ASSERT_TRUE(a.r == t.full[e].r && a.g == t.full[e].g && a.b == t.full[e].b && a.a == t.full[e].a) << e;
+    ASSERT_TRUE(b.r == t.full_back[e].r && b.g == t.full_back[e].g && b.b == t.full_back[e].b &&
+                b.a == t.full_back[e].a) << e;
+  }
+  p.full_back_table = false;
+  EXPECT_TRUE(bake(tf, p).full_lit.empty());
+  p.full_table = false, p.full_back_table = true;
+  EXPECT_TRUE(bake(tf, p).full_lit.empty());
+}
+
 TEST(FullTable, LinearColourSegmentIsTheClosedFormWithinTheCellAverage) {
   // Constant tau, colour c(s) = g s: along the segment s = s_f + (s_b - s_f) x / d, so
   //   C = c(s_f) (1 - e^{-tau d}) + g (s_b - s_f) (1 - e^{-tau d} (1 + tau d)) / (tau d).

@@ -264,6 +264,29 @@ __attribute__((always_inline)) inline void full_lerp_v(const float* t, const Ful
   transpose_quads(e);
 }
 
+// Both of shaded preint-full's 2D tables from their interleaved copy (BakedTables::full_lit:
+// 8 floats per entry, full's then full_back's): the same bilinear reads as two full_lerp_v.
+template <int l>
+__attribute__((always_inline)) inline void lit_quad(const float* t, const int* ix, int row, F fi, F fj, F e[4],
+                                                    F kb[4]) {
+  const F si = spread<l>(fi), sj = spread<l>(fj);
+  auto bl = [&](int off) {
+    const F a = lerpv(quad_at<l>(t, ix, off), quad_at<l>(t, ix, off + 8), sj);
+    const F b = lerpv(quad_at<l>(t, ix, row + off), quad_at<l>(t, ix, row + off + 8), sj);
+    return lerpv(a, b, si);
+  };
+  e[l] = bl(0), kb[l] = bl(4);
+}
+__attribute__((always_inline)) inline void full_lit_lerp_v(const float* t, const FullCell& q, int size, F e[4],
+                                                           F kb[4]) {
+  alignas(64) int ix[W];
+  store_lanes(ix, q.row + q.row);  // quad_at reads 4 ix floats in: entries of 8
+  const int row = 8 * size;
+  lit_quad<0>(t, ix, row, q.fi, q.fj, e, kb), lit_quad<1>(t, ix, row, q.fi, q.fj, e, kb);
+  lit_quad<2>(t, ix, row, q.fi, q.fj, e, kb), lit_quad<3>(t, ix, row, q.fi, q.fj, e, kb);
+  transpose_quads(e), transpose_quads(kb);
+}
+
 // classify_segment()'s alpha of a pre-integrated segment of optical depth x, by method
 // (preint-full reaches it only for its partial last segment).
 template <Method Mth>

@@ -362,14 +362,15 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
           if constexpr (Mth == Method::preint_full) {
             const FullCell cell = full_cell_v(prev.s, s, size2, vsize);
             F e[4];
-            full_lerp_v(kt.full, cell, kt.size, e);
             if (kt.full_back) {
               F kb[4];
-              full_lerp_v(kt.full_back, cell, kt.size, kb);
+              if (kt.full_lit) full_lit_lerp_v(kt.full_lit, cell, kt.size, e, kb);
+              else full_lerp_v(kt.full, cell, kt.size, e), full_lerp_v(kt.full_back, cell, kt.size, kb);
               const F spec = Sf * (e[3] - kb[3]) + Sb * kb[3];
               add_scaled(m, (e[0] - kb[0]) * Df + kb[0] * Db + spec, (e[1] - kb[1]) * Df + kb[1] * Db + spec,
                          (e[2] - kb[2]) * Df + kb[2] * Db + spec, e[3], fo);
             } else {
+              full_lerp_v(kt.full, cell, kt.size, e);
               const F D = (Df + Db) * half, Sm = (Sf + Sb) * half;
               add_scaled(m, e[0] * D + e[3] * Sm, e[1] * D + e[3] * Sm, e[2] * D + e[3] * Sm, e[3], fo);
             }

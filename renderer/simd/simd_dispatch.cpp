@@ -17,6 +17,7 @@ KernelTables kernel_tables(const KernelContext& c) {
   k.full = t.full.empty() ? nullptr : &t.full[0].r;
   k.moment = t.moment.empty() ? nullptr : &t.moment[0].r;
   k.full_back = t.full_back.empty() ? nullptr : &t.full_back[0].r;
+  k.full_lit = t.full_lit.empty() ? nullptr : &t.full_lit[0].r;
   k.empty = c.ess && !c.ess->empty.empty() ? c.ess->empty.data() : nullptr;
   return k;
 }

@@ -20,6 +20,7 @@ struct KernelTables {
   const float* full = nullptr;
   const float* moment = nullptr;     // shading's first-moment table
   const float* full_back = nullptr;  // shaded preint-full's back-weighted 2D table
+  const float* full_lit = nullptr;   // full and full_back interleaved (BakedTables::full_lit)
   int size = 0;
   const uint8_t* empty = nullptr;  // ESS map (c.ess->empty), null when ESS is off
 };
