@@ -363,8 +363,8 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       // The volume opened (the model taught by its first view).
       const double opened = loop.now_ms();
       const auto [first_ms, first_images] = begin_scenario(loop, rec, make_view(c, p, base.scene, 0, 0));
-      // The orbit measures the volume ready: its redundant layout built (the loop builds it on a
-      // thread of its own while the first view renders the plain one).
+      // The orbit measures the volume ready: its redundant layout built (the loop builds it on
+      // threads of its own once the first view's final image is out; the plain one renders until then).
       for (int i = 0; i < 240000 && loop.preparing(); ++i) std::this_thread::sleep_for(std::chrono::microseconds(500));
       const double layout_ms = loop.now_ms() - opened;
       const double begin = loop.now_ms();

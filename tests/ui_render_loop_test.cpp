@@ -234,6 +234,56 @@ TEST(RenderLoop, TheRedundantLayoutBuildsAsideAndTheImagesStayTheSame) {
   }
 }
 
+TEST(RenderLoop, TheRedundantLayoutIsBuiltAfterTheFirstFinalImage) {
+  // Built beside the first view, the layout took both cores from it. Every render of the first
+  // view sees the plain layout with the build not started (deferred), the build starts once the
+  // final image is out (with no further input), and the next view renders the redundant layout.
+  const BuiltScene b = build_scene(std::make_shared<PreparedVolume>(test::spheres()->volume()),
+                                   default_tf(test::spheres()->volume()), SceneParams{});
+  BlockingFake fake;
+  std::mutex m;
+  std::vector<std::pair<Layout, LayoutState>> seen;
+  std::atomic<RenderLoop*> lp{nullptr};
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); },
+                  [&](const Scene& s, const Camera& c, const RenderOptions& o, Frame& f, const CancelToken* t) {
+                    {
+                      std::lock_guard<std::mutex> lock(m);
+                      seen.push_back({o.layout, lp.load()->layout_state()});
+                    }
+                    return fake.render(s, c, o, f, t);
+                  });
+  lp = &loop;
+  rec.loop = &loop;
+  EXPECT_EQ(loop.layout_state(), LayoutState::ready) << "nothing asked for it yet";
+  ViewState v = view_of(b, 120, 96, 0);
+  v.options.layout = Layout::redundant;
+  loop.set_view(v);
+  ASSERT_TRUE(loop.wait_final(20));
+  {
+    std::lock_guard<std::mutex> lock(m);
+    ASSERT_EQ(seen.size(), 2u) << "the first view: a grid, then the whole image";
+    for (const auto& [layout, state] : seen) {
+      EXPECT_EQ(layout, Layout::plain);
+      EXPECT_EQ(state, LayoutState::deferred);
+    }
+    seen.clear();
+  }
+  for (int i = 0; i < 20000 && loop.layout_state() != LayoutState::ready; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_EQ(loop.layout_state(), LayoutState::ready) << "the build starts after the final image by itself";
+  ViewState v2 = view_of(b, 120, 96, 40);
+  v2.options.layout = Layout::redundant;
+  loop.set_view(v2);
+  ASSERT_TRUE(loop.wait_final(20));
+  std::lock_guard<std::mutex> lock(m);
+  ASSERT_FALSE(seen.empty());
+  for (const auto& [layout, state] : seen) {
+    EXPECT_EQ(layout, Layout::redundant);
+    EXPECT_EQ(state, LayoutState::ready);
+  }
+}
+
 TEST(RefinementPlan, OneWholeRenderWhenItFitsTheChunkTime) {
   // 45 ms for 875x756: over a chunk (35 ms, which leaves time to compose), within the 50 ms
   // that one whole render (nothing to compose) may take.

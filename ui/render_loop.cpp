@@ -191,42 +191,57 @@ struct RenderLoop::Worker {
 
   // The redundant voxel layout is built on first use, on one thread, inside the first render
   // that asks for it: the first view of a volume took 4-5x one render (1.1-1.5 s under load,
-  // bench "first view"). The loop builds it on a thread of its own instead and renders the plain
-  // layout until it is there (the layouts hold the same samples: the same bits).
+  // bench "first view"). The loop builds it on threads of its own instead and renders the plain
+  // layout until it is there (the layouts hold the same samples: the same bits). The build
+  // starts only once a final image of the volume is out: built beside the first view it took
+  // both cores from it (a 512^3's first image 252-274 -> 324-341 ms), and the cores are idle
+  // after the final image anyway.
   std::thread layout_thread;
-  std::shared_ptr<const PreparedVolume> layout_building;  // the volume being built (or built)
+  std::shared_ptr<const PreparedVolume> layout_pending;   // wanted, waiting for a final image
+  std::shared_ptr<const PreparedVolume> layout_building;  // being built (or built)
   std::atomic<bool> layout_done{false};
 
   ~Worker() {
     if (layout_thread.joinable()) layout_thread.join();
   }
 
-  // The layout to render `o.layout` with now.
+  // The layout to render `want` with now.
   Layout layout_for(const Scene& s, Layout want) {
     if (want != Layout::redundant || !s.volume) return want;
-    if (layout_building != s.volume) {
-      if (layout_thread.joinable()) layout_thread.join();  // the last volume's (rare: a new volume mid-build)
-      layout_building = s.volume;
-      layout_done = false;
-      loop.preparing_ = true;
-      layout_thread = std::thread([this, v = s.volume] {
-        if (v->volume().is16) v->redundant16();
-        else v->redundant8();
-        layout_done.store(true, std::memory_order_release);
-        loop.preparing_ = false;
-      });
+    if (layout_building == s.volume) return layout_done.load(std::memory_order_acquire) ? Layout::redundant : Layout::plain;
+    if (layout_pending != s.volume) {
+      layout_pending = s.volume;
+      loop.layout_state_ = LayoutState::deferred;
     }
-    return layout_done.load(std::memory_order_acquire) ? Layout::redundant : Layout::plain;
+    return Layout::plain;
+  }
+
+  // After a final image: builds the layout the frames asked for (on its own threads).
+  void start_layout_build() {
+    if (!layout_pending) return;
+    if (layout_thread.joinable()) layout_thread.join();  // the last volume's (rare: a new volume mid-build)
+    layout_building = std::move(layout_pending);
+    layout_pending = nullptr;
+    layout_done = false;
+    loop.layout_state_ = LayoutState::building;
+    layout_thread = std::thread([this, v = layout_building] {
+      if (v->volume().is16) v->redundant16();
+      else v->redundant8();
+      layout_done.store(true, std::memory_order_release);
+      // (Unless another volume asked meanwhile: it stays deferred.)
+      LayoutState building = LayoutState::building;
+      loop.layout_state_.compare_exchange_strong(building, LayoutState::ready);
+    });
   }
 
   RenderStats render(const Scene& s, const Camera& c, const RenderOptions& opts, Frame& out, const CancelToken* cancel) {
-    if (loop.render_fn_) return loop.render_fn_(s, c, opts, out, cancel);
+    RenderOptions o = opts;
+    o.layout = layout_for(s, opts.layout);
+    if (loop.render_fn_) return loop.render_fn_(s, c, o, out, cancel);
     if (!renderer || renderer_threads != opts.threads) {
       renderer = std::make_unique<Renderer>(opts.threads);
       renderer_threads = opts.threads;
     }
-    RenderOptions o = opts;
-    o.layout = layout_for(s, opts.layout);
     return renderer->render(s, c, o, out, cancel);
   }
 
@@ -265,6 +280,7 @@ struct RenderLoop::Worker {
       governor.report_overhead(f.overhead_ms);
     }
     loop.publish(std::move(f), final_for_view, version);
+    if (final_for_view) start_layout_build();
     return now;
   }
   void refine(const ViewState& v, uint64_t version, uint64_t gen, double input_t);

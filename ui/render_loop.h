@@ -26,8 +26,8 @@
 //
 // Threads: every public member may be called from any one thread (the UI thread); the loop
 // renders on its own thread with the renderer's worker pool (composing and converting images
-// over a small pool of its own), and builds a new volume's redundant layout on one more thread
-// while its first frames render the plain one. Published frames are shared and
+// over a small pool of its own), and builds a new volume's redundant layout on threads of its
+// own once the volume's first final image is out (frames render the plain layout until then). Published frames are shared and
 // const; the loop reuses its frame buffers only after every reader has dropped them.
 #pragma once
 
@@ -64,6 +64,7 @@ struct ViewState {
 };
 
 enum class InputPhase { start, move, end };
+enum class LayoutState { ready, deferred, building };
 enum class Pass { interactive, refine, final };
 const char* pass_name(Pass p);  // "interactive", "refine", "final"
 
@@ -127,8 +128,13 @@ class RenderLoop {
   // Blocks until the newest view's final image is published; false on timeout.
   bool wait_final(double timeout_s) const;
   uint64_t cancelled_count() const { return cancelled_.load(); }
-  // True while the loop builds a volume's redundant layout (its frames render the plain one).
-  bool preparing() const { return preparing_.load(); }
+  // The redundant voxel layout of the newest volume that asked for it: `deferred` until the
+  // loop has published a final image of it (its first view renders the plain layout on every
+  // core), then `building` (on threads of its own; frames still render the plain layout),
+  // `ready` once built or when nothing asked for it.
+  LayoutState layout_state() const { return layout_state_.load(); }
+  // True until the redundant layout asked for is built (its frames render the plain one).
+  bool preparing() const { return layout_state() != LayoutState::ready; }
 
  private:
   struct Worker;  // the loop thread's state (render_loop.cpp)
@@ -145,7 +151,7 @@ class RenderLoop {
   std::atomic<uint64_t> release_gen_{0};
   std::atomic<uint64_t> stop_gen_{0};
   std::atomic<uint64_t> cancelled_{0};
-  std::atomic<bool> preparing_{false};
+  std::atomic<LayoutState> layout_state_{LayoutState::ready};
   mutable std::mutex mutex_;
   mutable std::condition_variable wake_, done_;
   // Under mutex_:
