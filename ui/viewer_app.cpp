@@ -402,7 +402,11 @@ void ViewerWindow::wait_for_events() {
   const double min_period = 1.0 / 60;
   if (double spent = seconds_since(last); spent < min_period)
     std::this_thread::sleep_for(std::chrono::duration<double>(min_period - spent));
-  const bool redraw = controller_.needs_redraw() || cfg_.screenshot || activity_frames_ > 0;
+  // --screenshot counts --frames drawn frames once the image is complete; before that it waits
+  // like the interactive viewer (drawing at 60 fps meanwhile took 30-40% of a core from the
+  // first view's render: the lit knot's status line showed 236 ms against 186 without).
+  const bool counting = cfg_.screenshot && controller_.frame_complete();
+  const bool redraw = controller_.needs_redraw() || counting || activity_frames_ > 0;
   input_seen_ = false;
   if (redraw) glfwPollEvents();
   else glfwWaitEventsTimeout(controller_.next_wake_seconds(ImGui::GetIO().WantTextInput));

@@ -30,7 +30,8 @@ ViewerController::ViewerController(const ViewerConfig& cfg, std::function<void()
     : cfg_(cfg),
       settings_(cfg.settings),
       background_(cfg.background),
-      loop_(std::make_unique<RenderLoop>(std::move(wake))) {
+      loop_(std::make_unique<RenderLoop>(wake)) {
+  loader_.set_on_done(std::move(wake));
   const Settings& s = cfg_.settings;
   if (s.camera.orientation) {
     const auto& q = *s.camera.orientation;

@@ -184,7 +184,7 @@ class ViewerController {
   bool wait_render_idle(double timeout_s) const { return !loop_ || loop_->wait_final(timeout_s); }
   // Stops the render loop (and its wake calls) before the shell closes the window; nothing
   // renders after it.
-  void shutdown() { loop_.reset(); }
+  void shutdown() { loop_.reset(), loader_.set_on_done({}); }
 
   // [SECTION] Frame log
   // After the shell has put the UI frame on screen: a --frame-log row if it shows a new frame.

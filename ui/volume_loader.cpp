@@ -80,7 +80,13 @@ void VolumeLoader::start(const std::string& spec, const RawOptions& raw) {
     std::lock_guard<std::mutex> lock(mutex_);
     result_ = std::move(r);
     loading_ = false;
+    if (on_done_) on_done_();
   });
+}
+
+void VolumeLoader::set_on_done(std::function<void()> f) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  on_done_ = std::move(f);
 }
 
 std::optional<VolumeLoader::Result> VolumeLoader::take() {

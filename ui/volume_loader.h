@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -55,8 +56,13 @@ class VolumeLoader {
     std::string error;
   };
   std::optional<Result> take();
+  // Called on the loader's thread when a result is ready (the viewer wakes its event loop:
+  // waiting for the next 0.1 s poll delayed the first view). Empty: nothing is called after
+  // set_on_done returns.
+  void set_on_done(std::function<void()> f);
 
  private:
+  std::function<void()> on_done_;  // under mutex_
   std::thread thread_;
   std::atomic<bool> loading_{false};
   std::atomic<double> progress_{0};
