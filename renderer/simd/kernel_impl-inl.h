@@ -32,6 +32,7 @@ struct Consts {
   I nx, ny;              // plain strides
   I sy, sz, sz_m2;       // plain byte/element strides of +y and +z; sz - 2
   I cx, cy;              // redundant: nx - 1, ny - 1
+  int sy_s = 0, sz_s = 0;  // sy, sz as scalars (row offsets from lanes' stored indices)
   F scale, offset, top;  // storage -> table coordinate
   // The map is the identity (8-bit data, 256-entry table, full window): a trilinear value lies
   // between its corners, in [0, 255], so s * 1 + 0 clamped to [0, 255] is s and the four
@@ -47,6 +48,7 @@ inline Consts make_consts(const KernelContext& c) {
   k.nx = iset(c.nx), k.ny = iset(c.ny);
   k.sy = iset(c.nx), k.sz = iset(c.nx * c.ny), k.sz_m2 = iset(c.nx * c.ny - 2);
   k.cx = iset(c.nx - 1), k.cy = iset(c.ny - 1);
+  k.sy_s = c.nx, k.sz_s = c.nx * c.ny;
   k.scale = fset(c.coord_scale), k.offset = fset(c.coord_offset), k.top = fset(c.table_top);
   k.identity = (c.data8 || c.red8) && c.coord_scale == 1.0f && c.coord_offset == 0.0f && c.table_top >= 255.0f;
   k.data = c.red8 ? static_cast<const void*>(c.red8)

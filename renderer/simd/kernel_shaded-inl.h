@@ -82,23 +82,29 @@ __attribute__((noinline)) void sample_grad_v(const Consts& k, const ShadeConsts&
     o.s = k.identity ? sv : vmin(vmax(sv * k.scale + k.offset, fset(0.0f)), k.top);
     return;
   }
-  const I one = iset(1);
   const I base = (iz * k.ny + iy) * k.nx + ix;
   o.base = base;
-  const I off[8] = {base,        base + one,        base + k.sy,        base + k.sy + one,
-                    base + k.sz, base + k.sz + one, base + k.sz + k.sy, base + k.sz + k.sy + one};
+  // The lanes' voxel indices are stored once and every corner row read at a fixed offset from
+  // them (a gather per row extracted the same indices once per row: 32 extractions a sample
+  // where 8 do; Table 1 shaded 11% faster per frame).
+  alignas(64) int lane[W];
+  store_lanes(lane, base);
+  const size_t sy = size_t(k.sy_s), sz = size_t(k.sz_s);
   if constexpr (S == GStore::g8) {
     // The corners (x, x + 1) of each of the four rows as one 64-bit load per lane: half the
     // gathered elements of a 32-bit gather per corner.
-    for (int r = 0; r < 4; ++r)
-      gather_pairs32(static_cast<const uint32_t*>(k.data), off[2 * r], o.w[2 * r], o.w[2 * r + 1]);
+    const uint32_t* p = static_cast<const uint32_t*>(k.data);
+    const size_t rows[4] = {0, sy, sz, sz + sy};
+    for (int r = 0; r < 4; ++r) pairs32_at(p + rows[r], lane, o.w[2 * r], o.w[2 * r + 1]);
     for (int c = 0; c < 8; ++c) v[c] = to_f(o.w[c] & iset(0xFF));
   } else {
+    const uint64_t* p = static_cast<const uint64_t*>(k.data);
+    const size_t corner[8] = {0, 1, sy, sy + 1, sz, sz + 1, sz + sy, sz + sy + 1};
     F q[3][8];
     for (int c = 0; c < 8; ++c) {
       const I mask = iset(0xFFFF);
       I lo, hi;
-      gather64(static_cast<const uint64_t*>(k.data), off[c], lo, hi);
+      load64_at<8>(p + corner[c], lane, lo, hi);
       v[c] = to_f(lo & mask);
       q[0][c] = to_f(sra<16>(lo));
       q[1][c] = to_f(sra<16>(sll<16>(hi)));

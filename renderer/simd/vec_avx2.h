@@ -75,10 +75,10 @@ inline void store_lanes(int (&ix)[W], I idx) {
 // One 64-bit word per lane at byte offset Scale * idx from p: lo = bits 0-31 of each lane's
 // word, hi = bits 32-63. Eight scalar loads, paired into the 128-bit halves [w0 w1 | w4 w5] and
 // [w2 w3 | w6 w7] so that two in-lane shuffles split them (no lane-crossing permutes).
+// load64_at: the same from indices already stored (store_lanes), so that several loads at
+// fixed offsets from the same lanes' indices extract them once.
 template <int Scale>
-inline void load64_lanes(const void* p, I idx, I& lo, I& hi) {
-  alignas(32) int ix[8];
-  store_lanes(ix, idx);
+inline void load64_at(const void* p, const int* ix, I& lo, I& hi) {
   const char* b = static_cast<const char*>(p);
   auto w = [&](int l) {
     long long v;
@@ -91,31 +91,19 @@ inline void load64_lanes(const void* p, I idx, I& lo, I& hi) {
   lo.v = _mm256_castps_si256(_mm256_shuffle_ps(a, c, _MM_SHUFFLE(2, 0, 2, 0)));
   hi.v = _mm256_castps_si256(_mm256_shuffle_ps(a, c, _MM_SHUFFLE(3, 1, 3, 1)));
 }
+template <int Scale>
+inline void load64_lanes(const void* p, I idx, I& lo, I& hi) {
+  alignas(32) int ix[8];
+  store_lanes(ix, idx);
+  load64_at<Scale>(p, ix, lo, hi);
+}
 
 // Scalar loads rather than two vpgatherdq (AMD's gathers are microcoded, as AVX-512's
 // gather64 found): Table 1 preint-full d = 0.9 on the redundant layout 10% faster per frame.
 inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) { load64_lanes<8>(p, idx, lo, hi); }
 
-// Two adjacent 32-bit words per lane: lo = p[idx], hi = p[idx + 1] (p: 32-bit words).
-// Kept as it was (istore, lane-crossing permutes): load64_lanes<4> measured no faster for the
-// shaded frames.
-inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
-  alignas(32) int ix[8];
-  istore(ix, idx);
-  auto w = [&](int l) {
-    long long v;
-    __builtin_memcpy(&v, p + ix[l], 8);
-    return v;
-  };
-  auto pair = [&](int l) { return _mm_insert_epi64(_mm_cvtsi64_si128(w(l)), w(l + 1), 1); };
-  __m256i a = _mm256_inserti128_si256(_mm256_castsi128_si256(pair(0)), pair(2), 1);
-  __m256i b = _mm256_inserti128_si256(_mm256_castsi128_si256(pair(4)), pair(6), 1);
-  const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
-  a = _mm256_permutevar8x32_epi32(a, split);
-  b = _mm256_permutevar8x32_epi32(b, split);
-  lo.v = _mm256_permute2x128_si256(a, b, 0x20);
-  hi.v = _mm256_permute2x128_si256(a, b, 0x31);
-}
+// Two adjacent 32-bit words per lane from stored indices: lo = p[ix], hi = p[ix + 1].
+inline void pairs32_at(const uint32_t* p, const int* ix, I& lo, I& hi) { load64_at<4>(p, ix, lo, hi); }
 
 // Table rows in quads (kernel_impl-inl.h, table_lerp_v and friends): quad register l holds the
 // 4 floats of lanes l and l + 4 (one 128-bit half each), at t + 4 ix[lane] + off; spread<l>

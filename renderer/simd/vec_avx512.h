@@ -67,9 +67,7 @@ template <int Scale> inline I gather32(const void* p, I idx) { return {_mm512_i3
 // microcoded, and the loads measured 7% faster for the whole redundant-layout frame (Table 1
 // scene, preint d=0.9).
 template <int Scale>
-inline void load64_lanes(const void* p, I idx, I& lo, I& hi) {
-  alignas(64) int ix[16];
-  store_lanes(ix, idx);
+inline void load64_at(const void* p, const int* ix, I& lo, I& hi) {
   const unsigned char* base = static_cast<const unsigned char*>(p);
   auto w = [&](int l) {
     int64_t v;
@@ -85,12 +83,20 @@ inline void load64_lanes(const void* p, I idx, I& lo, I& hi) {
   lo.v = _mm512_permutex2var_epi32(a, even, b);
   hi.v = _mm512_permutex2var_epi32(a, odd, b);
 }
+// load64_at from the lanes of idx (load64_at takes indices already stored, so that several
+// loads at fixed offsets from the same lanes' indices extract them once).
+template <int Scale>
+inline void load64_lanes(const void* p, I idx, I& lo, I& hi) {
+  alignas(64) int ix[16];
+  store_lanes(ix, idx);
+  load64_at<Scale>(p, ix, lo, hi);
+}
 
 // p[idx] per lane, split into lo and hi.
 inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) { load64_lanes<8>(p, idx, lo, hi); }
 
-// Two adjacent 32-bit words per lane: lo = p[idx], hi = p[idx + 1].
-inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) { load64_lanes<4>(p, idx, lo, hi); }
+// Two adjacent 32-bit words per lane from stored indices (store_lanes): lo = p[ix], hi = p[ix + 1].
+inline void pairs32_at(const uint32_t* p, const int* ix, I& lo, I& hi) { load64_at<4>(p, ix, lo, hi); }
 
 // Table rows in quads (see vec_avx2.h): quad register l holds lanes l, l + 4, l + 8 and l + 12,
 // one 128-bit chunk each; spread and the 4x4 transposes work within the chunks.

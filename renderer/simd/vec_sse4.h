@@ -68,6 +68,17 @@ template <int Scale> inline I gather32(const void* p, I idx) {
   return {_mm_setr_epi32(v[0], v[1], v[2], v[3])};
 }
 
+// One 64-bit word per lane at byte offset Scale * ix[lane] from p (indices already stored).
+template <int Scale>
+inline void load64_at(const void* p, const int* ix, I& lo, I& hi) {
+  const char* b = static_cast<const char*>(p);
+  uint64_t w[4];
+  for (int l = 0; l < 4; ++l) __builtin_memcpy(&w[l], b + size_t(unsigned(ix[l])) * Scale, 8);
+  lo.v = _mm_setr_epi32(int(uint32_t(w[0])), int(uint32_t(w[1])), int(uint32_t(w[2])), int(uint32_t(w[3])));
+  hi.v = _mm_setr_epi32(int(uint32_t(w[0] >> 32)), int(uint32_t(w[1] >> 32)), int(uint32_t(w[2] >> 32)),
+                        int(uint32_t(w[3] >> 32)));
+}
+
 inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) {
   alignas(16) int ix[4];
   istore(ix, idx);
@@ -77,10 +88,8 @@ inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) {
                         int(uint32_t(w3 >> 32)));
 }
 
-// Two adjacent 32-bit words per lane: lo = p[idx], hi = p[idx + 1].
-inline void gather_pairs32(const uint32_t* p, I idx, I& lo, I& hi) {
-  alignas(16) int ix[4];
-  istore(ix, idx);
+// Two adjacent 32-bit words per lane from stored indices (store_lanes): lo = p[ix], hi = p[ix + 1].
+inline void pairs32_at(const uint32_t* p, const int* ix, I& lo, I& hi) {
   const uint32_t *p0 = p + ix[0], *p1 = p + ix[1], *p2 = p + ix[2], *p3 = p + ix[3];
   lo.v = _mm_setr_epi32(int(p0[0]), int(p1[0]), int(p2[0]), int(p3[0]));
   hi.v = _mm_setr_epi32(int(p0[1]), int(p1[1]), int(p2[1]), int(p3[1]));
