@@ -153,7 +153,7 @@ void central_gradient(const Volume& v, const std::vector<T>& src, int x, int y, 
   for (int a = 0; a < 3; ++a) {
     const size_t lo = p[a] > 0 ? i - stride[a] : i, hi = p[a] + 1 < n[a] ? i + stride[a] : i;
     const double span = (p[a] > 0) + (p[a] + 1 < n[a]);
-    g[a] = (double(src[hi]) - double(src[lo])) / span * (1.0 / sp[a]);
+    g[a] = span > 0 ? (double(src[hi]) - double(src[lo])) / span * (1.0 / sp[a]) : 0.0;  // 0: one voxel thick
   }
 }
 
@@ -169,16 +169,67 @@ void for_each_gradient(const Volume& v, const std::vector<T>& src, int z0, int z
       }
 }
 
-// The gradients normalised and quantised to `scale` (127 or 32767); emit(index, stored value,
-// qx, qy, qz), from several threads at once (disjoint indices).
+// The largest |component| of the central differences in world units over every voxel (faces
+// included), from the integer differences: per axis, twice the difference in voxel units (the
+// central difference's numerator, or twice the one-sided one), its maximum per slab, then the
+// slabs' maximum (the same whatever the number of slabs).
+template <class T>
+double max_gradient_component(const Volume& v, const std::vector<T>& src) {
+  const int n[3] = {v.dims[0], v.dims[1], v.dims[2]};
+  const size_t stride[3] = {1, size_t(n[0]), size_t(n[0]) * size_t(n[1])};
+  const int parts = slab_parts(v);
+  std::vector<int64_t> tops(size_t(parts) * 3, 0);
+  for_each_slab(n[2], parts, [&](int part, int z0, int z1) {
+    int64_t* top = &tops[size_t(part) * 3];
+    for (int z = z0; z < z1; ++z)
+      for (int y = 0; y < n[1]; ++y)
+        for (int x = 0; x < n[0]; ++x) {
+          const int p[3] = {x, y, z};
+          const size_t i = v.index(x, y, z);
+          for (int a = 0; a < 3; ++a) {
+            const bool has_lo = p[a] > 0, has_hi = p[a] + 1 < n[a];
+            const size_t lo = has_lo ? i - stride[a] : i, hi = has_hi ? i + stride[a] : i;
+            const int64_t d = std::abs(int64_t(src[hi]) - int64_t(src[lo]));
+            top[a] = std::max(top[a], has_lo && has_hi ? d : 2 * d);
+          }
+        }
+  });
+  const double sp[3] = {v.spacing.x, v.spacing.y, v.spacing.z};
+  double m = 0;
+  for (int part = 0; part < parts; ++part)
+    for (int a = 0; a < 3; ++a) m = std::max(m, double(tops[size_t(part) * 3 + a]) * 0.5 / sp[a]);
+  return m;
+}
+
+// The shading layout's scale k (prepared_volume.h gradient_scale()). The central differences
+// are multiples of 0.5 data units per voxel, so k = 2 j s_min (j whole, s_min the finest
+// spacing) stores them exactly on the finest axis.
+// - 8-bit: j = 1, fixed by the spacing alone; exact up to 63.5 per voxel, and the few larger
+//   gradients are shrunk to fit (below).
+// - 16-bit: the largest j that fits the largest component m into 32767 (nothing shrunk), or,
+//   when even j = 1 would not (m > 16383.75 per voxel), 32767 / m, within 0.5 / k.
+template <class T>
+double gradient_scale_for(const Volume& v, const std::vector<T>& src) {
+  const double unit = 2.0 * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
+  if (!v.is16) return unit;
+  const double m = max_gradient_component(v, src);
+  if (!(m > 0)) return unit;
+  const double j = std::floor(32767.0 / (unit * m));
+  return j >= 1 ? unit * j : 32767.0 / m;
+}
+
+// The gradients times k, rounded: each stored component within 0.5 of k g. A gradient whose
+// largest component k g would exceed q_max (127 or 32767) is first shrunk by q_max / that
+// component, which keeps its direction and gives it the largest magnitude that fits.
+// emit(index, stored value, qx, qy, qz), from several threads at once (disjoint indices).
 template <class T, class Emit>
-void build_gradients(const Volume& v, const std::vector<T>& src, float scale, Emit emit) {
+void build_gradients(const Volume& v, const std::vector<T>& src, double k, int q_max, Emit emit) {
   for_each_slab(v.dims[2], slab_parts(v), [&](int, int z0, int z1) {
     for_each_gradient(v, src, z0, z1, [&](size_t i, const double g[3]) {
-      const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-      int q[3] = {0, 0, 0};
-      if (len > 0)
-        for (int a = 0; a < 3; ++a) q[a] = int(std::lround(g[a] / len * scale));
+      const double top = std::max({std::abs(g[0]), std::abs(g[1]), std::abs(g[2])}) * k;
+      const double f = top > q_max ? k * (q_max / top) : k;
+      int q[3];
+      for (int a = 0; a < 3; ++a) q[a] = int(std::clamp(std::lround(g[a] * f), -long(q_max), long(q_max)));
       emit(i, src[i], q[0], q[1], q[2]);
     });
   });
@@ -211,7 +262,8 @@ const uint32_t* PreparedVolume::shaded8() const {
     const auto t0 = std::chrono::steady_clock::now();
     shaded8_.reset(static_cast<uint32_t*>(layout_buffer(shaded_bytes())));
     uint32_t* out = shaded8_.get();
-    build_gradients(volume_, volume_.data8, 127.0f, [&](size_t i, uint8_t s, int qx, int qy, int qz) {
+    gradient_scale_ = gradient_scale_for(volume_, volume_.data8);
+    build_gradients(volume_, volume_.data8, gradient_scale_, 127, [&](size_t i, uint8_t s, int qx, int qy, int qz) {
       out[i] = uint32_t(s) | uint32_t(uint8_t(int8_t(qx))) << 8 | uint32_t(uint8_t(int8_t(qy))) << 16 |
                uint32_t(uint8_t(int8_t(qz))) << 24;
     });
@@ -226,7 +278,8 @@ const uint64_t* PreparedVolume::shaded16() const {
     const auto t0 = std::chrono::steady_clock::now();
     shaded16_.reset(static_cast<uint64_t*>(layout_buffer(shaded_bytes())));
     uint64_t* out = shaded16_.get();
-    build_gradients(volume_, volume_.data16, 32767.0f, [&](size_t i, uint16_t s, int qx, int qy, int qz) {
+    gradient_scale_ = gradient_scale_for(volume_, volume_.data16);
+    build_gradients(volume_, volume_.data16, gradient_scale_, 32767, [&](size_t i, uint16_t s, int qx, int qy, int qz) {
       out[i] = uint64_t(s) | uint64_t(uint16_t(int16_t(qx))) << 16 | uint64_t(uint16_t(int16_t(qy))) << 32 |
                uint64_t(uint16_t(int16_t(qz))) << 48;
     });
@@ -242,6 +295,12 @@ const uint16_t* PreparedVolume::gradient_magnitude16() const {
     else build_magnitudes(volume_, volume_.data8, magnitude16_.get(), magnitude_max_);
   });
   return magnitude16_.get();
+}
+
+double PreparedVolume::gradient_scale() const {
+  if (volume_.is16) shaded16();
+  else shaded8();
+  return gradient_scale_;
 }
 
 double PreparedVolume::gradient_magnitude_max() const {

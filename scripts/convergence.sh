@@ -3,12 +3,18 @@
 # usage: scripts/convergence.sh TAUVIEW OUTDIR [extra render options, e.g. --ert 0 --shade]
 # Renders bonsai 512x512 view 0 of the large scene (threshold 32); the reference is rendered once
 # per option set into OUTDIR (about 35 s unlit on the 2-core VM; longer lit).
+# Environment: VOLUME, TFFILE (empty: the volume's default TF), SIZE, THRESHOLD (empty: none),
+# AZIMUTH, ELEVATION, METHODS, STEPS. ct_head as in docs/lighting.md:
+#   VOLUME=../shared/data/ct_head_256x256x113_uint16.raw.gz TFFILE= THRESHOLD= SIZE=256 AZIMUTH=30
 set -euo pipefail
 B=$1; OUT=$2; shift 2
 V=${VOLUME:-../shared/data/bonsai_256x256x256_uint8.raw.gz}
-TF=${TFFILE:-../shared/tf/bonsai.json}
+TF=${TFFILE-../shared/tf/bonsai.json}
+THR=${THRESHOLD-32}
 mkdir -p "$OUT"
-common=(--tf "$TF" --size 512 --threshold 32 --azimuth 0 --elevation 20)
+common=(--size "${SIZE:-512}" --azimuth "${AZIMUTH:-0}" --elevation "${ELEVATION:-20}")
+[ -n "$TF" ] && common+=(--tf "$TF")
+[ -n "$THR" ] && common+=(--threshold "$THR")
 tag=$(echo "$*" | tr -c 'a-zA-Z0-9.\n' '_')
 # The reference ignores ERT (it stops at a translucency of 1e-9) and the table size: one per
 # lighting set-up.

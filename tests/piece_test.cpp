@@ -57,7 +57,7 @@ std::vector<PieceImage> render_pieces(const Volume& v, int cut, int ghost, const
     o.piece = pc;
     Camera c = cam;
     c.position = c.position - shift;
-    Scene s = make_scene(test::prepare(std::move(p)), tf, m, d, 32.0, default_window(v));
+    Scene s = make_scene(test::prepare(std::move(p)), tf, m, d, 32.0, default_window(v), 256, o.shading.on);
     out.push_back({test::render(s, c, o), shift.x});
   }
   return out;
@@ -207,6 +207,38 @@ TEST(Pieces, ShadedReferenceHonoursThePiece) {
     EXPECT_LT(diff.rmse, kReferenceRmse) << "ortho " << ortho;
     EXPECT_LT(diff.max, kMax) << "ortho " << ortho;
   }
+}
+
+}  // namespace
+}  // namespace tauview
+
+namespace tauview {
+namespace {
+
+// Shading's precomputed gradients over pieces: for 8-bit data the stored gradients' scale
+// depends only on the spacing (PreparedVolume::gradient_scale()), so each piece stores the
+// whole volume's gradients (the ghost plane supplies the central difference at the cut), and
+// the halves equal the whole as unshaded ones do. A scale from each piece's own largest
+// gradient (its one-sided ghost face doubling it) made neghip's halves differ by up to 28/255.
+TEST(Pieces, ShadedTableMethodsOverPieces) {
+  const Volume& v = test::spheres()->volume();
+  const TransferFunction tf = spheres_tf();
+  const int cut = v.dims[0] / 3;
+  EXPECT_EQ(test::prepare(slab_x(v, 0, cut + 1))->gradient_scale(), test::spheres()->gradient_scale());
+  for (Method m : {Method::standard, Method::preint, Method::preint_full})
+    for (bool ortho : {false, true}) {
+      const Camera cam = oblique(v.bounding_radius(), ortho);
+      RenderOptions o;
+      o.method = m, o.width = 72, o.height = 64;
+      o.shading.on = true;
+      o.shading.headlight = false, o.shading.light_azimuth = 40, o.shading.light_elevation = 30;
+      Scene whole = make_scene(test::spheres(), tf, m, 0.9, 32.0, default_window(v), 256, true);
+      const Frame want = test::render(whole, cam, o);
+      auto pieces = render_pieces(v, cut, 1, tf, m, 0.9, cam, o);
+      test::Diff diff = test::compare(composite_front_to_back(pieces[1].frame, pieces[0].frame), want);
+      EXPECT_LT(diff.rmse, kRmse) << method_name(m) << " ortho " << ortho;
+      EXPECT_LT(diff.max, kMax) << method_name(m) << " ortho " << ortho;
+    }
 }
 
 }  // namespace

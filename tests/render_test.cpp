@@ -422,8 +422,8 @@ TEST(Camera, PerspectiveFramingFitsTheBoundingSphere) {
 
 // The shading layout and the magnitudes of a ramp big enough (2^20 voxels) to be built by
 // several threads in z slabs (prepared_volume.cpp): every voxel, faces included (one-sided
-// differences of a linear field are exact), holds its value and the one quantised normal; every
-// magnitude is the top. Here, not in shading_test, because this executable has the threads label
+// differences of a linear field are exact), holds its value and the one gradient times k (the
+// largest that keeps its largest component, 10, within 32767); every magnitude is the top. Here, not in shading_test, because this executable has the threads label
 // (the TSan pass).
 TEST(ShadingLayout, RampGradientsInEveryVoxel) {
   Volume w;
@@ -437,8 +437,10 @@ TEST(ShadingLayout, RampGradientsInEveryVoxel) {
   auto pv = prepare(w);
   const double g[3] = {3 / 1.0, 2 / 2.0, 5 / 0.5}, len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
   uint64_t want_dir = 0;
-  for (int a = 0; a < 3; ++a) want_dir |= uint64_t(uint16_t(int16_t(std::lround(g[a] / len * 32767)))) << (16 * (a + 1));
   const uint64_t* words = pv->shaded16();
+  // k = 2 j s_min with the largest whole j that keeps 10 k within 32767: j = 3276, k = 3276.
+  EXPECT_EQ(pv->gradient_scale(), 3276.0);
+  for (int a = 0; a < 3; ++a) want_dir |= uint64_t(uint16_t(int16_t(std::lround(g[a] * 3276)))) << (16 * (a + 1));
   const uint16_t* mags = pv->gradient_magnitude16();
   EXPECT_NEAR(pv->gradient_magnitude_max(), len, 1e-9);
   size_t bad = 0, bad_mag = 0;
@@ -448,6 +450,115 @@ TEST(ShadingLayout, RampGradientsInEveryVoxel) {
   }
   EXPECT_EQ(bad, 0u);
   EXPECT_EQ(bad_mag, 0u);
+}
+
+// The stored gradients' quantisation (prepared_volume.h), on random data big enough (2^20
+// voxels) to be built by several threads, the central differences computed here in double:
+// - 8-bit, isotropic: k = 2, and every gradient whose components are at most 63.5 is stored as
+//   exactly 2 g; a larger one is shrunk to fit (its largest component is +-127) and its
+//   components are within 0.5 of 2 g times that shrink;
+// - 8-bit, anisotropic: k = 2 s_min, the same bounds, within 0.5 (not exact on coarse axes);
+// - 16-bit, isotropic, gradients up to about 2300: k = 2 j with the largest j that fits (14),
+//   exact, nothing shrunk;
+// - 16-bit, anisotropic, gradients past 16383.75 per voxel: k = 32767 / the largest component,
+//   within 0.5, nothing shrunk, the range filled.
+TEST(ShadingLayout, StoredGradientsAreTheScaledCentralDifferencesWithinHalfAUnit) {
+  for (int variant = 0; variant < 4; ++variant) {
+    Volume w;
+    w.dims = {128, 96, 88};
+    w.spacing = variant == 0 || variant == 2 ? Vec3{1, 1, 1} : Vec3{0.7, 1.3, 2.5};
+    w.is16 = variant >= 2;
+    w.source_type = w.is16 ? SampleType::u16 : SampleType::u8;
+    std::vector<uint32_t> raw(w.voxel_count());
+    uint64_t state = 12345 + uint64_t(variant);
+    for (size_t i = 0; i < raw.size(); ++i) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      // A ramp along x with noise: gradients of every size, some over 63.5 (8-bit faces).
+      raw[i] = uint32_t((i % 128) * (w.is16 ? 300 : 1) + (state >> 33) % (variant == 3 ? 20000 : variant == 2 ? 2000 : 100));
+    }
+    if (w.is16) w.data16.assign(raw.begin(), raw.end());
+    else w.data8.assign(raw.begin(), raw.end());
+    auto pv = prepare(w);
+    const int q_max = w.is16 ? 32767 : 127;
+    const int n[3] = {w.dims[0], w.dims[1], w.dims[2]};
+    const double sp[3] = {w.spacing.x, w.spacing.y, w.spacing.z};
+    auto gradient = [&](int x, int y, int z, double g[3]) {
+      const int p[3] = {x, y, z};
+      for (int a = 0; a < 3; ++a) {
+        int lo[3] = {x, y, z}, hi[3] = {x, y, z};
+        if (p[a] > 0) --lo[a];
+        if (p[a] + 1 < n[a]) ++hi[a];
+        g[a] = (double(w.stored(w.index(hi[0], hi[1], hi[2]))) - double(w.stored(w.index(lo[0], lo[1], lo[2])))) /
+               (hi[a] - lo[a]) / sp[a];
+      }
+    };
+    double top = 0;
+    for (int z = 0; z < n[2]; ++z)
+      for (int y = 0; y < n[1]; ++y)
+        for (int x = 0; x < n[0]; ++x) {
+          double g[3];
+          gradient(x, y, z, g);
+          for (double c : g) top = std::max(top, std::abs(c));
+        }
+    const double k = pv->gradient_scale();
+    const double unit = 2 * std::min({sp[0], sp[1], sp[2]});
+    const double j = std::floor(q_max / (unit * top));
+    EXPECT_NEAR(k, !w.is16 ? unit : j >= 1 ? unit * j : q_max / top, 1e-12 * k) << variant;
+    if (variant == 2) {
+      EXPECT_EQ(k, 14.0);
+    }
+    if (variant == 3) {
+      EXPECT_LT(j, 1.0);
+    }
+    double worst = 0;
+    int widest = 0;
+    size_t shrunk = 0, inexact = 0, bad_top = 0;
+    for (int z = 0; z < n[2]; ++z)
+      for (int y = 0; y < n[1]; ++y)
+        for (int x = 0; x < n[0]; ++x) {
+          const size_t i = w.index(x, y, z);
+          double g[3];
+          gradient(x, y, z, g);
+          int q[3];
+          uint32_t value;
+          if (w.is16) {
+            const uint64_t word = pv->shaded16()[i];
+            value = uint32_t(word & 0xFFFF);
+            for (int a = 0; a < 3; ++a) q[a] = int16_t(uint16_t(word >> (16 * (a + 1))));
+          } else {
+            const uint32_t word = pv->shaded8()[i];
+            value = word & 0xFF;
+            for (int a = 0; a < 3; ++a) q[a] = int8_t(uint8_t(word >> (8 * (a + 1))));
+          }
+          ASSERT_EQ(value, w.stored(i)) << variant << " voxel " << i;
+          const double big = std::max({std::abs(g[0]), std::abs(g[1]), std::abs(g[2])}) * k;
+          // (The largest 16-bit component is q_max up to double rounding: not a shrink.)
+          const bool over = big > q_max * (1 + 1e-12);
+          const double f = over ? k * q_max / big : k;
+          if (over) ++shrunk, bad_top += std::max({std::abs(q[0]), std::abs(q[1]), std::abs(q[2])}) != q_max;
+          for (int a = 0; a < 3; ++a) {
+            worst = std::max(worst, std::abs(q[a] - f * g[a]));
+            widest = std::max(widest, std::abs(q[a]));
+            if (!over) inexact += q[a] != std::round(k * g[a]) || std::abs(k * g[a] - q[a]) > 1e-9;
+          }
+        }
+    EXPECT_LE(worst, 0.5 + 1e-9) << variant;
+    EXPECT_EQ(bad_top, 0u) << variant;
+    if (variant == 0 || variant == 2) {
+      EXPECT_EQ(inexact, 0u) << variant;  // isotropic: k g exactly
+    } else {
+      EXPECT_GT(worst, 0.1) << variant;  // the rounding is seen
+    }
+    if (variant == 0) {
+      EXPECT_GT(shrunk, 1000u);  // the faces' one-sided differences reach 99
+    }
+    if (variant != 2) {
+      EXPECT_EQ(widest, q_max) << variant;  // the largest component fills the range
+    }
+    if (w.is16) {
+      EXPECT_EQ(shrunk, 0u);
+    }
+  }
 }
 
 // [SECTION] Ground truth
