@@ -159,6 +159,13 @@ void ViewerWindow::open_window() {
   // each composed frame against a whole redraw (the e2e test).
   if (const char* e = std::getenv("TAUVIEW_UI_CACHE"); e && std::strcmp(e, "0") == 0) composer_->set_enabled(false);
   if (const char* e = std::getenv("TAUVIEW_UI_CHECK"); e && std::strcmp(e, "1") == 0) composer_->set_check(true);
+  // Mesa's software drivers keep the back buffer across a swap (they copy it to the window):
+  // the window is then its own cache, which saves the blits around the view every frame
+  // (docs/viewer.md, "The UI cost"). TAUVIEW_UI_KEEP=0 / 1 overrides the renderer check.
+  const char* gl_renderer = reinterpret_cast<const char*>(gl::GetString(GL_RENDERER));
+  bool keep = gl_renderer && (std::strstr(gl_renderer, "llvmpipe") || std::strstr(gl_renderer, "softpipe"));
+  if (const char* e = std::getenv("TAUVIEW_UI_KEEP"); e && (*e == '0' || *e == '1')) keep = *e == '1';
+  composer_->set_window_keeps_pixels(keep);
   if (std::string log = display_->init(); !log.empty()) throw Error("display shaders failed to compile: " + log);
 
   float xs = 1, ys = 1;

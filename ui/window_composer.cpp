@@ -75,6 +75,13 @@ void WindowComposer::set_enabled(bool on) {
   if (!on && gl::DeleteTextures) release(cache_);
 }
 
+void WindowComposer::set_window_keeps_pixels(bool on) {
+  if (on == keep_window_) return;
+  keep_window_ = on;
+  tracker_.reset();
+  if (on && gl::DeleteTextures) release(cache_);
+}
+
 void WindowComposer::draw_whole(ImDrawData& dd, std::array<float, 3> bg, int fb_w, int fb_h) {
   gl::Viewport(0, 0, fb_w, fb_h);
   gl::Disable(GL_SCISSOR_TEST);
@@ -92,8 +99,11 @@ WindowComposer::Result WindowComposer::draw(ImDrawData& dd, const char* view_own
   const ComposePlan plan = enabled_ ? tracker_.plan(dd, view_owner, fb_w, fb_h) : ComposePlan{};
   if (!plan.composable) {
     draw_whole(dd, bg, fb_w, fb_h);
+    // The window now holds this frame, not what the tracker last saw: redraw it all next time.
+    if (keep_window_) tracker_.reset();
     return res;
   }
+  if (keep_window_) return draw_in_window(dd, plan, view_opaque, bg, GLuint(out_fbo), fb_w, fb_h);
   SubDrawData rest(dd), view(dd);
   for (int i = 0; i < dd.CmdListsCount; ++i) (i == plan.view_list ? view : rest).lists.push_back(dd.CmdLists[i]);
   const PxRect all{0, 0, fb_w, fb_h};
@@ -141,6 +151,37 @@ WindowComposer::Result WindowComposer::draw(ImDrawData& dd, const char* view_own
   return res;
 }
 
+WindowComposer::Result WindowComposer::draw_in_window(ImDrawData& dd, const ComposePlan& plan, bool view_opaque,
+                                                      std::array<float, 3> bg, GLuint out_fbo, int fb_w, int fb_h) {
+  // As the cache's redraw below, but in the window: it still holds the last frame (the tracker
+  // reset whenever it may not: a new size, a frame drawn whole, another background).
+  Result res;
+  SubDrawData rest(dd), view(dd);
+  for (int i = 0; i < dd.CmdListsCount; ++i) (i == plan.view_list ? view : rest).lists.push_back(dd.CmdLists[i]);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, out_fbo);
+  gl::Viewport(0, 0, fb_w, fb_h);
+  if (!plan.damage.empty()) {
+    clear_box(plan.damage, bg, fb_h);
+    std::vector<ImVec4> clips;
+    for (ImDrawList* l : rest.lists)
+      for (const ImDrawCmd& cmd : l->CmdBuffer) clips.push_back(cmd.ClipRect);
+    for (ImDrawList* l : rest.lists) clip_list_to(*l, dd, plan.damage, fb_w, fb_h);
+    ImGui_ImplOpenGL3_RenderDrawData(rest.get());
+    size_t k = 0;
+    for (ImDrawList* l : rest.lists)
+      for (ImDrawCmd& cmd : l->CmdBuffer) cmd.ClipRect = clips[k++];
+    res.cache_px = plan.damage.area();
+  }
+  tracker_.commit();
+  // The view's list is drawn every frame (its texture changes under the same list); over a
+  // clear of its box only when it does not cover the box itself.
+  if (!view_opaque) clear_box(plan.view, bg, fb_h);
+  ImGui_ImplOpenGL3_RenderDrawData(view.get());
+  res.composed = true;
+  if (self_check_) check_against(dd, bg, plan.view, out_fbo, fb_w, fb_h);
+  return res;
+}
+
 void WindowComposer::check_against(ImDrawData& dd, std::array<float, 3> bg, const PxRect& view, GLuint out_fbo,
                                    int fb_w, int fb_h) {
   // Against a whole redraw of the same frame: in the window for the view's box (drawn there
@@ -166,7 +207,8 @@ void WindowComposer::check_against(ImDrawData& dd, std::array<float, 3> bg, cons
       const int y = fb_h - 1 - gy;  // rows read bottom-up; PxRect counts from the top
       const bool in_view = x >= view.x0 && x < view.x1 && y >= view.y0 && y < view.y1;
       const size_t i = (size_t(gy) * fb_w + x) * 4;
-      const std::vector<uint8_t>& ref = in_view ? whole_window : whole_texture;
+      // (With the window as the cache everything was drawn in the window.)
+      const std::vector<uint8_t>& ref = in_view || keep_window_ ? whole_window : whole_texture;
       int d = 0;
       for (size_t ch = 0; ch < 3; ++ch) d = std::max(d, std::abs(int(composed[i + ch]) - int(ref[i + ch])));  // RGB
       if (d == 0) continue;

@@ -34,6 +34,11 @@ class WindowComposer {
               int fb_h);
   // Off: every frame is drawn whole (the cache is dropped).
   void set_enabled(bool on);
+  // On: the window's own back buffer is the cache (no texture, no blits around the view; the
+  // changed lists are redrawn in the window itself). Only where a swap keeps the back buffer's
+  // pixels: Mesa's software drivers under X (llvmpipe, softpipe) copy it to the window and keep
+  // it (measured under Xvfb), which GL does not promise in general (no GLX_EXT_buffer_age).
+  void set_window_keeps_pixels(bool on);
 
   // Self-check (TAUVIEW_UI_CHECK=1, used by the e2e test): each composed frame is read back
   // and compared with the same frame drawn whole (then shown); a difference is reported on
@@ -54,11 +59,13 @@ class WindowComposer {
   void draw_whole(ImDrawData& dd, std::array<float, 3> background, int fb_w, int fb_h);
   void check_against(ImDrawData& dd, std::array<float, 3> background, const PxRect& view, GLuint out_fbo, int fb_w,
                      int fb_h);
+  Result draw_in_window(ImDrawData& dd, const ComposePlan& plan, bool view_opaque, std::array<float, 3> bg,
+                        GLuint out_fbo, int fb_w, int fb_h);
 
   DrawDataTracker tracker_;
   Target cache_, check_;
   std::array<float, 3> cache_background_{-1, -1, -1};
-  bool enabled_ = true, self_check_ = false;
+  bool enabled_ = true, self_check_ = false, keep_window_ = false;
   long checked_ = 0, differing_ = 0;
 };
 
