@@ -25,8 +25,8 @@ wid=$(timeout 60 xdotool search --sync --name '^tauview' | head -n1)
 for _ in $(seq 300); do case "$(xdotool getwindowname "$wid")" in "tauview — "*) break ;; esac; sleep 0.2; done
 sleep 5  # the first final image
 cpu() {
-  for t in /proc/$viewer/task/*; do echo "$(basename "$t") $(awk '{print $14 + $15}' "$t/stat")"; done
-  echo "xvfb $(awk '{print $14 + $15}' /proc/$xvfb/stat)"  # the X server copies each swapped image
+  for t in /proc/$viewer/task/*; do echo "$(basename "$t") $(awk '{print $14 + $15}' "$t/stat") $(tr -d ' ' < "$t/comm")"; done
+  echo "xvfb $(awk '{print $14 + $15}' /proc/$xvfb/stat) Xvfb"  # the X server copies each swapped image
 }
 cpu > cpu_before.txt
 moves="mousemove 300 400 mousedown 1"
@@ -55,13 +55,18 @@ if iv:
 last = t[-1] if t else 0
 for r in [r for r in rows if r["pass"] != "interactive" and num(r["t_ms"]) > last][:8]:
     print("  after the last governed frame: %-7s +%6.1f ms (render %.1f ms)" % (r["pass"], num(r["t_ms"]) - last, num(r["render_ms"])))
-load = lambda n: dict((k, int(v)) for k, v in (l.split() for l in open(n)))
+load = lambda n: dict((l.split()[0], (int(l.split()[1]), l.split()[2])) for l in open(n))
 a, b = load("cpu_before.txt"), load("cpu_drag.txt")
+total = lp = 0
 for tid in sorted((t for t in b if t != "xvfb"), key=int):
-    ms = (b[tid] - a.get(tid, 0)) * 1000 / hz
+    ms = (b[tid][0] - a.get(tid, (0, ""))[0]) * 1000 / hz
+    total += ms
+    if b[tid][1].startswith("llvmpipe"): lp += ms  # Mesa's own rasteriser threads (LP_NUM_THREADS > 0)
     if ms > 0:
         print("  CPU during the drag, thread %s%s: %.0f ms (%.1f ms per governed frame)" % (
-            tid, " (UI)" if tid == pid else "", ms, ms / max(1, len(gov))))
-ms = (b["xvfb"] - a["xvfb"]) * 1000 / hz
+            tid, " (UI)" if tid == pid else " (%s)" % b[tid][1] if b[tid][1].startswith("llvmpipe") else "", ms, ms / max(1, len(gov))))
+n = max(1, len(gov))
+print("  CPU during the drag, the whole viewer: %.0f ms (%.1f ms per governed frame); llvmpipe's threads %.1f ms per governed frame" % (total, total / n, lp / n))
+ms = (b["xvfb"][0] - a["xvfb"][0]) * 1000 / hz
 print("  CPU during the drag, Xvfb (the X server): %.0f ms (%.1f ms per governed frame)" % (ms, ms / max(1, len(gov))))
 PY
