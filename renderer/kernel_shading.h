@@ -2,7 +2,7 @@
 // loop). The light model is lighting.h's; the kernel context's shading fields are kernel.h's.
 //
 // A sample brings its value and its gradient: trilinear interpolation of the volume's
-// precomputed central-difference directions (PreparedVolume::shaded8/16), or, as the low-memory
+// precomputed central differences, scaled (PreparedVolume::shaded8/16), or, as the low-memory
 // fallback, the analytic gradient of the trilinear cell. Its lighting {D, S} is computed once
 // and reused as the front of the next segment.
 //
