@@ -663,13 +663,15 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
     };
     // Redundant volumes far larger than the caches: the gathers wait on memory, so touch
     // each lane's cell a few samples ahead (x86 has no prefetching gather).
-    auto prefetch_ahead = [&](I ki, unsigned lanes) {
+    auto prefetch_ahead = [&](I ki) {
       const F t = ray.t0 + to_f(ki) * step;
       alignas(64) int ix[W];
       istore(ix, cell_index_v<S>(k, ray.ox + t * ray.dx, ray.oy + t * ray.dy, ray.oz + t * ray.dz));
       const char* base = static_cast<const char*>(k.data);
-      for (int l = 0; l < W; ++l)
-        if (lanes >> l & 1u) __builtin_prefetch(base + size_t(ix[l]) * kCellBytes<S>);
+      // Every lane, without a test per lane: a finished lane's position is clamped into the
+      // volume, so its prefetch is harmless, and the eight tests (mispredicted as lanes end)
+      // cost more than it (the bonsai still 3-4% faster).
+      for (int l = 0; l < W; ++l) __builtin_prefetch(base + size_t(ix[l]) * kCellBytes<S>);
     };
     s_prev = sample_k(kk);
     samples += unsigned(__builtin_popcount(live));
@@ -687,7 +689,7 @@ void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, 
       // Every other sample: at d <= 1 a lane's cell (and cache line) mostly changes every
       // few samples, and half the prefetches made the large scene 4% faster.
       prefetch_now = !prefetch_now;
-      if (prefetch && prefetch_now) prefetch_ahead(kk + iset(kPrefetchAhead), bits(act));
+      if (prefetch && prefetch_now) prefetch_ahead(kk + iset(kPrefetchAhead));
       const F s = s_next;
       s_next = sample_k(kk + ione);
       samples += unsigned(__builtin_popcount(bits(act)));
