@@ -196,6 +196,60 @@ TEST(ComposeView, BilinearAsGlLinearWithEdgeClampKnownValues) {
   EXPECT_EQ(out.rgba[12 + 1], 0);
 }
 
+TEST(ComposeView, EqualsThePerChannelFilterOnRandomFrames) {
+  // compose_view filters two channels per 32-bit word; the arithmetic it must equal, channel by
+  // channel: composite (c + ((255 - a) bq + 128) >> 8, bq = round(bg 256), clamped), then
+  // (p0 (256 - w) + p1 w + 128) >> 8 across and the same down, with GL_LINEAR's taps.
+  uint32_t seed = 12345;
+  auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
+  const std::array<float, 3> bg{0.6f, 0.3f, 0.1f};
+  for (auto [w, h, ow, oh] : {std::array<int, 4>{2, 1, 4, 1}, {7, 5, 23, 17}, {262, 227, 875, 756}, {31, 9, 32, 40}}) {
+    ui::Frame8 f;
+    f.reshape(w, h);
+    for (size_t p = 0; p < size_t(w) * h; ++p) {
+      const uint8_t a = uint8_t(next() >> 24);
+      f.rgba[p * 4 + 3] = a;
+      for (int c = 0; c < 3; ++c) f.rgba[p * 4 + size_t(c)] = uint8_t((next() >> 24) % (unsigned(a) + 1));  // premultiplied
+    }
+    ui::Frame8 out;
+    std::vector<uint8_t> scratch;
+    ui::compose_view(f, bg, ow, oh, out, scratch);
+    ASSERT_EQ(out.width, ow);
+    ASSERT_EQ(out.height, oh);
+    // GL_LINEAR's taps: u = (x + 0.5) n / m - 0.5, clamped to the edge; weight in 1/256.
+    auto taps = [](int n, int m) {
+      std::vector<std::array<int, 3>> t(static_cast<size_t>(m));
+      for (int x = 0; x < m; ++x) {
+        const double u = std::clamp((x + 0.5) * n / m - 0.5, 0.0, double(n - 1));
+        const int i0 = std::min(int(u), n - 1), i1 = std::min(i0 + 1, n - 1);
+        t[size_t(x)] = {i0, i1, int(std::lround((u - i0) * 256))};
+      }
+      return t;
+    };
+    const auto tx = taps(w, ow), ty = taps(h, oh);
+    int bq[3];
+    for (int c = 0; c < 3; ++c) bq[c] = int(std::lround(double(bg[size_t(c)]) * 256));
+    auto comp = [&](int x, int y, int c) {
+      const uint8_t* p = &f.rgba[(size_t(y) * w + x) * 4];
+      if (c == 3) return 255;
+      return std::min(255, p[c] + (((255 - p[3]) * bq[c] + 128) >> 8));
+    };
+    auto across = [&](int x, int y, int c) {
+      const auto& t = tx[size_t(x)];
+      return (comp(t[0], y, c) * (256 - t[2]) + comp(t[1], y, c) * t[2] + 128) >> 8;
+    };
+    size_t bad = 0;
+    for (int y = 0; y < oh; ++y)
+      for (int x = 0; x < ow; ++x)
+        for (int c = 0; c < 4; ++c) {
+          const auto& t = ty[size_t(y)];
+          const int want = (across(x, t[0], c) * (256 - t[2]) + across(x, t[1], c) * t[2] + 128) >> 8;
+          bad += out.rgba[(size_t(y) * ow + x) * 4 + size_t(c)] != want;
+        }
+    EXPECT_EQ(bad, 0u) << w << "x" << h << " -> " << ow << "x" << oh;
+  }
+}
+
 TEST_F(OsMesa, ShowViewMatchesTheGpuCompositeMagnifiedByGlLinear) {
   // What the viewer showed before: the GPU composite at the frame's size, magnified by GL's
   // bilinear filter (here a linear blit to the view's size, 2.5x, not a whole ratio). The CPU
