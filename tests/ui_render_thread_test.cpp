@@ -5,6 +5,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <cmath>
 
 #include "render_thread.h"
@@ -166,6 +170,39 @@ TEST(VolumeLoader, LoadsInTheBackgroundAndReportsErrors) {
   ASSERT_TRUE(r);
   EXPECT_FALSE(r->volume);
   EXPECT_NE(r->error.find("/nonexistent/file.raw"), std::string::npos) << r->error;
+}
+
+TEST(VolumeLoader, WakesItsOwnerWhenTheResultIsReady) {
+  // The viewer sleeps in its event loop until something wakes it: the loader's callback runs
+  // once per load, with the result already there to take (loaded or failed), and not after
+  // set_on_done({}).
+  VolumeLoader loader;
+  std::mutex m;
+  std::condition_variable cv;
+  int calls = 0;
+  bool ready_when_called = false;
+  loader.set_on_done([&] {
+    std::lock_guard<std::mutex> lock(m);
+    ++calls;
+    ready_when_called = !loader.loading();
+    cv.notify_all();
+  });
+  for (const char* spec : {"builtin:marschner-lobb", "/nonexistent/file.raw"}) {
+    const int before = calls;
+    loader.start(spec, {});
+    {
+      std::unique_lock<std::mutex> lock(m);
+      ASSERT_TRUE(cv.wait_for(lock, std::chrono::seconds(60), [&] { return calls == before + 1; })) << spec;
+      EXPECT_TRUE(ready_when_called) << spec;
+    }
+    ASSERT_TRUE(loader.take()) << spec;
+  }
+  loader.set_on_done({});
+  loader.start("builtin:marschner-lobb", {});
+  while (loader.loading()) std::this_thread::yield();
+  ASSERT_TRUE(loader.take());
+  std::lock_guard<std::mutex> lock(m);
+  EXPECT_EQ(calls, 2);
 }
 
 TEST(VolumeLoader, ProgressKeepsMovingAfterTheRead) {
