@@ -203,7 +203,8 @@ TEST(ComposeView, EqualsThePerChannelFilterOnRandomFrames) {
   uint32_t seed = 12345;
   auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
   const std::array<float, 3> bg{0.6f, 0.3f, 0.1f};
-  for (auto [w, h, ow, oh] : {std::array<int, 4>{2, 1, 4, 1}, {7, 5, 23, 17}, {262, 227, 875, 756}, {31, 9, 32, 40}}) {
+  for (auto [w, h, ow, oh] :
+       {std::array<int, 4>{2, 1, 4, 1}, {7, 5, 23, 17}, {262, 227, 875, 756}, {31, 9, 32, 40}}) {
     ui::Frame8 f;
     f.reshape(w, h);
     for (size_t p = 0; p < size_t(w) * h; ++p) {

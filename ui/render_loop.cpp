@@ -208,7 +208,8 @@ struct RenderLoop::Worker {
   // The layout to render `want` with now.
   Layout layout_for(const Scene& s, Layout want) {
     if (want != Layout::redundant || !s.volume) return want;
-    if (layout_building == s.volume) return layout_done.load(std::memory_order_acquire) ? Layout::redundant : Layout::plain;
+    if (layout_building == s.volume)
+      return layout_done.load(std::memory_order_acquire) ? Layout::redundant : Layout::plain;
     if (layout_pending != s.volume) {
       layout_pending = s.volume;
       loop.layout_state_ = LayoutState::deferred;
