@@ -102,12 +102,16 @@ __attribute__((always_inline)) inline void corners_v(const Consts& k, I ix, I iy
     q[0] = lo & ff, q[1] = srl<8>(lo) & ff, q[2] = srl<16>(lo) & ff, q[3] = srl<24>(lo);
     q[4] = hi & ff, q[5] = srl<8>(hi) & ff, q[6] = srl<16>(hi) & ff, q[7] = srl<24>(hi);
   } else {
-    // Redundant uint16: 16 bytes per cell, four 32-bit gathers of corner pairs.
+    // Redundant uint16: 16 bytes per cell, two 64-bit loads per lane (corners 0-3, 4-7) from
+    // the lanes' cell indices stored once, instead of four 32-bit gathers of corner pairs.
     const I mask = iset(0xFFFF);
-    I w = ((iz * k.cy + iy) * k.cx + ix) * iset(4);
-    for (int p = 0; p < 4; ++p) {
-      I g = gather32<4>(k.data, w + iset(p));
-      q[2 * p] = g & mask, q[2 * p + 1] = srl<16>(g);
+    alignas(64) int lane[W];
+    store_lanes(lane, (iz * k.cy + iy) * k.cx + ix);
+    const char* b = static_cast<const char*>(k.data);
+    for (int h = 0; h < 2; ++h) {
+      I lo, hi;
+      load64_at<16>(b + 8 * h, lane, lo, hi);
+      q[4 * h] = lo & mask, q[4 * h + 1] = srl<16>(lo), q[4 * h + 2] = hi & mask, q[4 * h + 3] = srl<16>(hi);
     }
   }
 }
