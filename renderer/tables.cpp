@@ -154,8 +154,8 @@ BakedTables bake(const TransferFunction& tf, const BakeParams& p) {
   if (p.full_table) t.full = full_table(T.data(), n), set_point_diagonal(t.full, t.color_tau, false);
   if (p.full_back_table) t.full_back = full_back_table(T.data(), n), set_point_diagonal(t.full_back, t.color_tau, true);
   if (p.full_table && p.full_back_table) {
-    t.full_lit.resize(2 * t.full.size());
-    for (size_t e = 0; e < t.full.size(); ++e) t.full_lit[2 * e] = t.full[e], t.full_lit[2 * e + 1] = t.full_back[e];
+    t.full_lit.reserve(2 * t.full.size());  // no zero-fill before the copy
+    for (size_t e = 0; e < t.full.size(); ++e) t.full_lit.push_back(t.full[e]), t.full_lit.push_back(t.full_back[e]);
   }
   return t;
 }
