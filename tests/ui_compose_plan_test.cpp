@@ -32,7 +32,8 @@ class ComposePlanTest : public ::testing::Test {
 
   // One UI frame: a view window (left half, a filled rectangle as its image), a panel window
   // (right half, one line of text) and, if asked, a small window at `popup`.
-  ImDrawData& frame(const std::string& panel_text, const ImVec2* popup = nullptr, float fb_scale = 1) {
+  ImDrawData& frame(const std::string& panel_text, const ImVec2* popup = nullptr, float fb_scale = 1,
+                    ImU32 view_colour = IM_COL32(200, 100, 50, 255)) {
     ImGui::GetIO().DisplayFramebufferScale = ImVec2(fb_scale, fb_scale);
     ImGui::NewFrame();
     const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
@@ -42,7 +43,7 @@ class ComposePlanTest : public ::testing::Test {
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
     ImGui::Begin("##view", nullptr, fixed | ImGuiWindowFlags_NoBackground);
     ImGui::PopStyleVar();
-    ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(0, 0), ImVec2(kW / 2, kH), IM_COL32(200, 100, 50, 255));
+    ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(0, 0), ImVec2(kW / 2, kH), view_colour);
     ImGui::End();
     ImGui::SetNextWindowPos(ImVec2(kW / 2, 0));
     ImGui::SetNextWindowSize(ImVec2(kW / 2, kH));
@@ -76,6 +77,28 @@ TEST_F(ComposePlanTest, FirstFrameRedrawsAllThenNothingWhileUnchanged) {
     EXPECT_TRUE(p.damage.empty()) << "frame " << i;
     tracker_.commit();
   }
+}
+
+TEST_F(ComposePlanTest, TheViewListIsSameOnlyWhenItAndTheFramebufferAreUnchanged) {
+  // With the window as the cache an unchanged view list (and texture) is not drawn again.
+  EXPECT_FALSE(plan(frame("hello")).view_same) << "nothing committed yet";
+  tracker_.commit();
+  ComposePlan p = plan(frame("hello"));
+  EXPECT_TRUE(p.view_same);
+  tracker_.commit();
+  p = plan(frame("changed panel"));
+  EXPECT_TRUE(p.view_same) << "a panel change leaves the view's list alone";
+  EXPECT_FALSE(p.damage.intersects(p.view));
+  tracker_.commit();
+  p = plan(frame("changed panel", nullptr, 1, IM_COL32(10, 20, 30, 255)));
+  EXPECT_FALSE(p.view_same) << "the view's list drew another colour";
+  tracker_.commit();
+  EXPECT_TRUE(plan(frame("changed panel", nullptr, 1, IM_COL32(10, 20, 30, 255))).view_same);
+  tracker_.commit();
+  EXPECT_FALSE(plan(frame("changed panel", nullptr, 1, IM_COL32(10, 20, 30, 255)), kW + 8, kH).view_same)
+      << "another framebuffer size";
+  tracker_.reset();
+  EXPECT_FALSE(plan(frame("changed panel", nullptr, 1, IM_COL32(10, 20, 30, 255))).view_same) << "after reset";
 }
 
 TEST_F(ComposePlanTest, AChangedPanelIsRedrawnOnlyInThePanel) {

@@ -82,13 +82,15 @@ DrawDataTracker::List DrawDataTracker::snapshot(const ImDrawList& l, const ImDra
 ComposePlan DrawDataTracker::plan(const ImDrawData& dd, const char* view_owner, int fb_w, int fb_h) {
   ComposePlan p;
   pending_.clear();
+  view_pending_ = List{};
   pending_w_ = fb_w, pending_h_ = fb_h;
   if (dd.FramebufferScale.x != 1 || dd.FramebufferScale.y != 1 || fb_w <= 0 || fb_h <= 0) return p;
   for (int i = 0; i < dd.CmdListsCount; ++i) {
     const ImDrawList& l = *dd.CmdLists[i];
     if (l._OwnerName && std::strcmp(l._OwnerName, view_owner) == 0) {
       p.view_list = i;
-      for (const ImDrawCmd& c : l.CmdBuffer) p.view = p.view.unite(drawn_box(c, l, dd, fb_w, fb_h));
+      view_pending_ = snapshot(l, dd, fb_w, fb_h);
+      p.view = view_pending_.bounds;
     } else {
       pending_.push_back(snapshot(l, dd, fb_w, fb_h));
     }
@@ -107,11 +109,15 @@ ComposePlan DrawDataTracker::plan(const ImDrawData& dd, const char* view_owner, 
   }
   for (size_t i = 0; i < held_.size(); ++i)
     if (!held_[i].same_content(pending_[i])) p.damage = p.damage.unite(held_[i].bounds).unite(pending_[i].bounds);
+  p.view_same = view_held_valid_ && view_held_.same_content(view_pending_) && view_held_.bounds == view_pending_.bounds;
   return p;
 }
 
 void DrawDataTracker::commit() {
   held_.swap(pending_);
+  view_held_valid_ = !view_pending_.owner.empty();
+  std::swap(view_held_, view_pending_);
+  view_pending_ = List{};
   fb_w_ = pending_w_, fb_h_ = pending_h_;
   pending_.clear();
 }

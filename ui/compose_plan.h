@@ -43,6 +43,9 @@ struct ComposePlan {
   PxRect view;          // where the view's list draws (the union of its drawn boxes)
   PxRect damage;        // where the cache must be redrawn; empty when it is current
   int view_list = -1;   // index of the view's list in the draw data
+  // The view's list is byte for byte the one last committed, in the same framebuffer: it draws
+  // the same pixels if its texture's contents did not change (the caller knows that).
+  bool view_same = false;
 };
 
 class DrawDataTracker {
@@ -52,7 +55,7 @@ class DrawDataTracker {
   // The cache now holds the lists of the last plan() (call after redrawing its damage).
   void commit();
   // The cache's contents are unknown (new or resized): the next plan redraws all of it.
-  void reset() { held_.clear(), fb_w_ = fb_h_ = 0; }
+  void reset() { held_.clear(), view_held_valid_ = false, fb_w_ = fb_h_ = 0; }
 
  private:
   struct Cmd {
@@ -74,6 +77,8 @@ class DrawDataTracker {
   static List snapshot(const ImDrawList& l, const ImDrawData& dd, int fb_w, int fb_h);
 
   std::vector<List> held_, pending_;  // what the cache holds; what the last plan saw
+  List view_held_, view_pending_;     // the view's list, likewise
+  bool view_held_valid_ = false;
   int fb_w_ = 0, fb_h_ = 0, pending_w_ = 0, pending_h_ = 0;
 };
 

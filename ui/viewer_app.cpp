@@ -371,7 +371,7 @@ void ViewerWindow::frame() {
   glfwGetFramebufferSize(window_, &fbw, &fbh);
   // Only the view and the lists that changed are rasterised (window_composer.h): a new
   // rendered frame during a drag no longer redraws the side panel.
-  composer_->draw(*ImGui::GetDrawData(), "##view", view_opaque, c.background(), fbw, fbh);
+  composer_->draw(*ImGui::GetDrawData(), "##view", view_opaque, c.background(), fbw, fbh, display_changed);
 
   // Window screenshots read the back buffer now, before the swap.
   if (std::string path = c.take_window_shot(); !path.empty()) {

@@ -91,7 +91,7 @@ void WindowComposer::draw_whole(ImDrawData& dd, std::array<float, 3> bg, int fb_
 }
 
 WindowComposer::Result WindowComposer::draw(ImDrawData& dd, const char* view_owner, bool view_opaque,
-                                            std::array<float, 3> bg, int fb_w, int fb_h) {
+                                            std::array<float, 3> bg, int fb_w, int fb_h, bool view_changed) {
   Result res;
   GLint out_fbo = 0;
   gl::GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &out_fbo);
@@ -103,7 +103,7 @@ WindowComposer::Result WindowComposer::draw(ImDrawData& dd, const char* view_own
     if (keep_window_) tracker_.reset();
     return res;
   }
-  if (keep_window_) return draw_in_window(dd, plan, view_opaque, bg, GLuint(out_fbo), fb_w, fb_h);
+  if (keep_window_) return draw_in_window(dd, plan, view_opaque, view_changed, bg, GLuint(out_fbo), fb_w, fb_h);
   SubDrawData rest(dd), view(dd);
   for (int i = 0; i < dd.CmdListsCount; ++i) (i == plan.view_list ? view : rest).lists.push_back(dd.CmdLists[i]);
   const PxRect all{0, 0, fb_w, fb_h};
@@ -152,7 +152,8 @@ WindowComposer::Result WindowComposer::draw(ImDrawData& dd, const char* view_own
 }
 
 WindowComposer::Result WindowComposer::draw_in_window(ImDrawData& dd, const ComposePlan& plan, bool view_opaque,
-                                                      std::array<float, 3> bg, GLuint out_fbo, int fb_w, int fb_h) {
+                                                      bool view_changed, std::array<float, 3> bg, GLuint out_fbo,
+                                                      int fb_w, int fb_h) {
   // As the cache's redraw below, but in the window: it still holds the last frame (the tracker
   // reset whenever it may not: a new size, a frame drawn whole, another background).
   Result res;
@@ -173,10 +174,14 @@ WindowComposer::Result WindowComposer::draw_in_window(ImDrawData& dd, const Comp
     res.cache_px = plan.damage.area();
   }
   tracker_.commit();
-  // The view's list is drawn every frame (its texture changes under the same list); over a
-  // clear of its box only when it does not cover the box itself.
-  if (!view_opaque) clear_box(plan.view, bg, fb_h);
-  ImGui_ImplOpenGL3_RenderDrawData(view.get());
+  // The view's list is drawn when it or its texture changed, or the damage's clear reached its
+  // box (661k pixels for an 875x756 view: about 3 ms of llvmpipe on a frame that only moved the
+  // pointer over the panel); over a clear of its box only when it does not cover the box itself.
+  if (view_changed || !plan.view_same || plan.damage.intersects(plan.view)) {
+    if (!view_opaque) clear_box(plan.view, bg, fb_h);
+    ImGui_ImplOpenGL3_RenderDrawData(view.get());
+    res.view_drawn = true;
+  }
   res.composed = true;
   if (self_check_) check_against(dd, bg, plan.view, out_fbo, fb_w, fb_h);
   return res;

@@ -25,13 +25,16 @@ class WindowComposer {
   struct Result {
     bool composed = false;  // the cached path was taken (else the frame was drawn whole)
     long cache_px = 0;      // pixels of the cache redrawn this frame
+    bool view_drawn = false;  // the view's list was drawn
   };
   // Draws `dd` (ImGui::GetDrawData() after ImGui::Render()) into the bound draw framebuffer
   // of fb_w x fb_h pixels over `background`. `view_owner` names the view's window; with
   // `view_opaque` its list begins with opaque pixels over all of its box (the rendered image,
   // drawn without blending), so the box needs no clear (a wrong promise fails the self-check).
+  // `view_changed`: the view's texture got new pixels since the last call (with the window as
+  // the cache, an unchanged view over an untouched box is not drawn again).
   Result draw(ImDrawData& dd, const char* view_owner, bool view_opaque, std::array<float, 3> background, int fb_w,
-              int fb_h);
+              int fb_h, bool view_changed = true);
   // Off: every frame is drawn whole (the cache is dropped).
   void set_enabled(bool on);
   // On: the window's own back buffer is the cache (no texture, no blits around the view; the
@@ -59,8 +62,8 @@ class WindowComposer {
   void draw_whole(ImDrawData& dd, std::array<float, 3> background, int fb_w, int fb_h);
   void check_against(ImDrawData& dd, std::array<float, 3> background, const PxRect& view, GLuint out_fbo, int fb_w,
                      int fb_h);
-  Result draw_in_window(ImDrawData& dd, const ComposePlan& plan, bool view_opaque, std::array<float, 3> bg,
-                        GLuint out_fbo, int fb_w, int fb_h);
+  Result draw_in_window(ImDrawData& dd, const ComposePlan& plan, bool view_opaque, bool view_changed,
+                        std::array<float, 3> bg, GLuint out_fbo, int fb_w, int fb_h);
 
   DrawDataTracker tracker_;
   Target cache_, check_;
