@@ -43,3 +43,15 @@ TEST(StatusLine, HumanCounts) {
   EXPECT_EQ(human_count(1.5e6), "1.50 M");
   EXPECT_EQ(human_count(2e9), "2.00 G");
 }
+
+TEST(StatusLine, GovernedFramesRefreshTheTextAtMostEveryQuarterSecond) {
+  StatusThrottle t;
+  EXPECT_EQ(t.update("a", true, 10.0), "a") << "the first text shows at once";
+  EXPECT_EQ(t.update("b", true, 10.1), "a");
+  EXPECT_EQ(t.update("c", true, 10.0 + kStatusRefreshS - 0.01), "a");
+  EXPECT_EQ(t.update("d", true, 10.0 + kStatusRefreshS), "d");
+  EXPECT_EQ(t.update("e", true, 10.3), "d");
+  EXPECT_EQ(t.update("final", false, 10.31), "final") << "a refinement or final frame shows at once";
+  EXPECT_EQ(t.update("f", true, 10.32), "final");
+  EXPECT_EQ(t.update("g", false, 10.33), "g");
+}

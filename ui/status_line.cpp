@@ -28,4 +28,9 @@ std::string format_status_line(const StatusFigures& f) {
   return buf;
 }
 
+const std::string& StatusThrottle::update(const std::string& text, bool interactive, double now_s) {
+  if (!any_ || !interactive || now_s - shown_t_ >= kStatusRefreshS) shown_ = text, shown_t_ = now_s, any_ = true;
+  return shown_;
+}
+
 }  // namespace tauview::ui

@@ -27,6 +27,22 @@ struct StatusFigures {
 // ms is 0).
 std::string format_status_line(const StatusFigures& f);
 
+// The status line's text while governed frames come in (30 a second during a drag) is refreshed
+// at most every kStatusRefreshS: figures changing 30 times a second cannot be read, and each
+// change redrew the status strip (0.3-0.9 ms of llvmpipe per frame, docs/viewer.md). Any other
+// frame's figures (a refinement, the final image) show at once.
+inline constexpr double kStatusRefreshS = 0.25;
+class StatusThrottle {
+ public:
+  // The text to show at now_s (seconds, any steady clock) for a frame whose figures are `text`.
+  const std::string& update(const std::string& text, bool interactive, double now_s);
+
+ private:
+  std::string shown_;
+  double shown_t_ = 0;
+  bool any_ = false;
+};
+
 // 1234 -> "1.2 k", 1.5e6 -> "1.50 M", 2e9 -> "2.00 G"; below 1000 the integer.
 std::string human_count(double n);
 

@@ -330,7 +330,7 @@ void draw_view(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size, ImTe
 
 // [SECTION] Status line
 
-void draw_status(ViewerController& c, const PanelState& p, ImVec2 pos, ImVec2 size) {
+void draw_status(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size) {
   ImGui::SetNextWindowPos(pos);
   ImGui::SetNextWindowSize(size);
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8 * p.ui_scale, 3 * p.ui_scale));
@@ -348,7 +348,8 @@ void draw_status(ViewerController& c, const PanelState& p, ImVec2 pos, ImVec2 si
     f.width = c.shown().frame->width, f.height = c.shown().frame->height;
     f.method = c.built_params().method, f.isa = st.isa;
     f.table_size = c.built_params().table_size, f.bake_us = c.scene().bake_us, f.ess_us = c.scene().ess_us;
-    ImGui::TextUnformatted(format_status_line(f).c_str());
+    const bool interactive = c.shown().pass == Pass::interactive;
+    ImGui::TextUnformatted(p.status.update(format_status_line(f), interactive, ImGui::GetTime()).c_str());
   } else {
     ImGui::TextDisabled("no frame yet");
   }

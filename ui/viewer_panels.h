@@ -4,6 +4,7 @@
 #pragma once
 
 #include "imgui.h"
+#include "status_line.h"
 #include "tf_editor_widget.h"
 #include "viewer_controller.h"
 
@@ -20,6 +21,7 @@ struct PanelState {
   // GPU, llvmpipe rasterises on this thread).
   double ui_fps = 0, ui_ms = 0;
   int screenshot_counter = 0;  // F12's tauview_window_NNN.png
+  StatusThrottle status;       // the status line's text during governed frames
 };
 
 // [SECTION] Menus, shortcuts and dialogs (viewer_menus.cpp)
@@ -33,6 +35,6 @@ void draw_side_panel(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size
 // opaque_begin (may be null) runs in the GL draw before the image to switch blending off.
 void draw_view(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size, ImTextureID texture,
                ImDrawCallback opaque_begin);
-void draw_status(ViewerController& c, const PanelState& p, ImVec2 pos, ImVec2 size);
+void draw_status(ViewerController& c, PanelState& p, ImVec2 pos, ImVec2 size);
 
 }  // namespace tauview::ui
