@@ -65,7 +65,7 @@ struct KernelContext {
   LightSetup light;
   const uint32_t* shaded8 = nullptr;
   const uint64_t* shaded16 = nullptr;
-  float grad_scale[3] = {1, 1, 1};  // cell gradients: voxel -> world units (1 / spacing)
+  float grad_scale[3] = {1, 1, 1};  // gradients (stored or cell): voxel -> world units (1 / spacing)
   // Gradient opacity (light.go): the magnitudes (PreparedVolume::gradient_magnitude16, with
   // the precomputed gradients) and their unit (data units per world unit per count); the cell
   // gradient's magnitude is |g| value_scale.

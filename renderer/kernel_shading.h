@@ -60,7 +60,8 @@ inline float sample_grad_at(const KernelContext& c, float x, float y, float z, f
         for (int a = 0; a < 3; ++a) q[a][k] = float(int16_t(uint16_t(w >> (16 * (a + 1)))));
       }
     }
-    for (int a = 0; a < 3; ++a) g[a] = sample_corners(q[a], fx, fy, fz);
+    // Stored per voxel (prepared_volume.h): to world units after the interpolation.
+    for (int a = 0; a < 3; ++a) g[a] = sample_corners(q[a], fx, fy, fz) * c.grad_scale[a];
     if (mag) {
       float m[8];
       for (int k = 0; k < 8; ++k) m[k] = float(c.gmag16[idx[k]]);

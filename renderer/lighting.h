@@ -117,11 +117,11 @@ inline float pow_int(float x, int p) {
   }
 }
 
-// Below this |g|^2 a sample counts as having no gradient (ambient only, no NaN). g is in the
-// shading layout's units (the world-unit gradient times PreparedVolume::gradient_scale(): whole
-// numbers up to 127 or 32767 at the voxels) or, for the cell-gradient fallback, in stored units
-// per world unit. At ordinary spacings a voxel's non-zero gradient is far above it in both, so
-// it catches zero and interpolations that cancel to within 1e-6, as the reference's |g| > 0.
+// Below this |g|^2 a sample counts as having no gradient (ambient only, no NaN). g is the
+// shading layout's gradient (whole numbers up to 127 or 32767 at the voxels, PreparedVolume::
+// gradient_scale()) or the cell-gradient fallback's difference, both over the spacing. At
+// ordinary spacings a voxel's non-zero gradient is far above it in both, so it catches zero
+// and interpolations that cancel to within 1e-6, as the reference's |g| > 0.
 inline constexpr float kMinGradient2 = 1e-12f;
 
 // The lighting {D, S} of a sample with (unnormalised) gradient g. Scalar reference of the SIMD

@@ -141,10 +141,10 @@ const uint16_t* PreparedVolume::redundant16() const {
 
 namespace {
 
-// The central difference in world units (stored units per world unit) at voxel (x, y, z),
-// one-sided on the faces.
+// The central difference at voxel (x, y, z), one-sided on the faces: in stored units per voxel
+// (world: false), or per world unit.
 template <class T>
-void central_gradient(const Volume& v, const std::vector<T>& src, int x, int y, int z, double g[3]) {
+void central_gradient(const Volume& v, const std::vector<T>& src, int x, int y, int z, bool world, double g[3]) {
   const int n[3] = {v.dims[0], v.dims[1], v.dims[2]};
   const size_t stride[3] = {1, size_t(n[0]), size_t(n[0]) * size_t(n[1])};
   const double sp[3] = {v.spacing.x, v.spacing.y, v.spacing.z};
@@ -153,34 +153,35 @@ void central_gradient(const Volume& v, const std::vector<T>& src, int x, int y, 
   for (int a = 0; a < 3; ++a) {
     const size_t lo = p[a] > 0 ? i - stride[a] : i, hi = p[a] + 1 < n[a] ? i + stride[a] : i;
     const double span = (p[a] > 0) + (p[a] + 1 < n[a]);
-    g[a] = span > 0 ? (double(src[hi]) - double(src[lo])) / span * (1.0 / sp[a]) : 0.0;  // 0: one voxel thick
+    g[a] = span > 0 ? (double(src[hi]) - double(src[lo])) / span : 0.0;  // 0: one voxel thick
+    if (world) g[a] = g[a] * (1.0 / sp[a]);
   }
 }
 
 // Every voxel's central difference in the z slices [z0, z1); emit(index, g).
 template <class T, class Emit>
-void for_each_gradient(const Volume& v, const std::vector<T>& src, int z0, int z1, Emit emit) {
+void for_each_gradient(const Volume& v, const std::vector<T>& src, int z0, int z1, bool world, Emit emit) {
   for (int z = z0; z < z1; ++z)
     for (int y = 0; y < v.dims[1]; ++y)
       for (int x = 0; x < v.dims[0]; ++x) {
         double g[3];
-        central_gradient(v, src, x, y, z, g);
+        central_gradient(v, src, x, y, z, world, g);
         emit(v.index(x, y, z), g);
       }
 }
 
-// The largest |component| of the central differences in world units over every voxel (faces
-// included), from the integer differences: per axis, twice the difference in voxel units (the
-// central difference's numerator, or twice the one-sided one), its maximum per slab, then the
-// slabs' maximum (the same whatever the number of slabs).
+// The largest |component| of the central differences in voxel units over every voxel (faces
+// included), from the integer differences: per axis, twice the difference (the central
+// difference's numerator, or twice the one-sided one), its maximum per slab, then the slabs'
+// maximum (the same whatever the number of slabs).
 template <class T>
 double max_gradient_component(const Volume& v, const std::vector<T>& src) {
   const int n[3] = {v.dims[0], v.dims[1], v.dims[2]};
   const size_t stride[3] = {1, size_t(n[0]), size_t(n[0]) * size_t(n[1])};
   const int parts = slab_parts(v);
-  std::vector<int64_t> tops(size_t(parts) * 3, 0);
+  std::vector<int64_t> tops(size_t(parts), 0);
   for_each_slab(n[2], parts, [&](int part, int z0, int z1) {
-    int64_t* top = &tops[size_t(part) * 3];
+    int64_t& top = tops[size_t(part)];
     for (int z = z0; z < z1; ++z)
       for (int y = 0; y < n[1]; ++y)
         for (int x = 0; x < n[0]; ++x) {
@@ -190,42 +191,36 @@ double max_gradient_component(const Volume& v, const std::vector<T>& src) {
             const bool has_lo = p[a] > 0, has_hi = p[a] + 1 < n[a];
             const size_t lo = has_lo ? i - stride[a] : i, hi = has_hi ? i + stride[a] : i;
             const int64_t d = std::abs(int64_t(src[hi]) - int64_t(src[lo]));
-            top[a] = std::max(top[a], has_lo && has_hi ? d : 2 * d);
+            top = std::max(top, has_lo && has_hi ? d : 2 * d);
           }
         }
   });
-  const double sp[3] = {v.spacing.x, v.spacing.y, v.spacing.z};
-  double m = 0;
-  for (int part = 0; part < parts; ++part)
-    for (int a = 0; a < 3; ++a) m = std::max(m, double(tops[size_t(part) * 3 + a]) * 0.5 / sp[a]);
-  return m;
+  return double(*std::max_element(tops.begin(), tops.end())) * 0.5;
 }
 
-// The shading layout's scale k (prepared_volume.h gradient_scale()). The central differences
-// are multiples of 0.5 data units per voxel, so k = 2 j s_min (j whole, s_min the finest
-// spacing) stores them exactly on the finest axis.
-// - 8-bit: j = 1, fixed by the spacing alone; exact up to 63.5 per voxel, and the few larger
-//   gradients are shrunk to fit (below).
+// The shading layout's scale k (prepared_volume.h gradient_scale()). Central differences of the
+// stored integers are multiples of 0.5 per voxel, so k = 2 j (j whole) stores them exactly.
+// - 8-bit: j = 1, whatever the data (so pieces of a volume store the whole's gradients); exact
+//   up to 63.5 per voxel, and the few larger gradients are shrunk to fit (below).
 // - 16-bit: the largest j that fits the largest component m into 32767 (nothing shrunk), or,
-//   when even j = 1 would not (m > 16383.75 per voxel), 32767 / m, within 0.5 / k.
+//   when even j = 1 would not (m > 16383.75), 32767 / m, within 0.5 / k.
 template <class T>
 double gradient_scale_for(const Volume& v, const std::vector<T>& src) {
-  const double unit = 2.0 * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
-  if (!v.is16) return unit;
+  if (!v.is16) return 2.0;
   const double m = max_gradient_component(v, src);
-  if (!(m > 0)) return unit;
-  const double j = std::floor(32767.0 / (unit * m));
-  return j >= 1 ? unit * j : 32767.0 / m;
+  if (!(m > 0)) return 2.0;
+  const double j = std::floor(32767.0 / (2.0 * m));
+  return j >= 1 ? 2.0 * j : 32767.0 / m;
 }
 
-// The gradients times k, rounded: each stored component within 0.5 of k g. A gradient whose
-// largest component k g would exceed q_max (127 or 32767) is first shrunk by q_max / that
-// component, which keeps its direction and gives it the largest magnitude that fits.
-// emit(index, stored value, qx, qy, qz), from several threads at once (disjoint indices).
+// The gradients in voxel units times k, rounded: each stored component within 0.5 of k g. A
+// gradient whose largest component k g would exceed q_max (127 or 32767) is first shrunk by
+// q_max / that component, which keeps its direction and gives it the largest magnitude that
+// fits. emit(index, stored value, qx, qy, qz), from several threads at once (disjoint indices).
 template <class T, class Emit>
 void build_gradients(const Volume& v, const std::vector<T>& src, double k, int q_max, Emit emit) {
   for_each_slab(v.dims[2], slab_parts(v), [&](int, int z0, int z1) {
-    for_each_gradient(v, src, z0, z1, [&](size_t i, const double g[3]) {
+    for_each_gradient(v, src, z0, z1, false, [&](size_t i, const double g[3]) {
       const double top = std::max({std::abs(g[0]), std::abs(g[1]), std::abs(g[2])}) * k;
       const double f = top > q_max ? k * (q_max / top) : k;
       int q[3];
@@ -244,12 +239,12 @@ void build_magnitudes(const Volume& v, const std::vector<T>& src, uint16_t* out,
   std::vector<double> tops(size_t(parts), 0.0);
   for_each_slab(v.dims[2], parts, [&](int p, int z0, int z1) {
     double& top = tops[size_t(p)];
-    for_each_gradient(v, src, z0, z1, [&](size_t, const double g[3]) { top = std::max(top, mag(g)); });
+    for_each_gradient(v, src, z0, z1, true, [&](size_t, const double g[3]) { top = std::max(top, mag(g)); });
   });
   const double top = *std::max_element(tops.begin(), tops.end());
   const double q = top > 0 ? 65535.0 / top : 0.0;
   for_each_slab(v.dims[2], parts, [&](int, int z0, int z1) {
-    for_each_gradient(v, src, z0, z1, [&](size_t i, const double g[3]) { out[i] = uint16_t(std::lround(mag(g) * q)); });
+    for_each_gradient(v, src, z0, z1, true, [&](size_t i, const double g[3]) { out[i] = uint16_t(std::lround(mag(g) * q)); });
   });
   max_out = top;
 }

@@ -47,29 +47,30 @@ class PreparedVolume {
 
   // Shading's layout, built on first use (only shaded frames ask for it, so unshaded rendering
   // pays nothing): per voxel, in the plain order, the stored value and its central-difference
-  // gradient g in world units (stored units per world unit, one-sided on the faces) itself, not
-  // its direction, times one scale per volume k (gradient_scale()) and rounded: 8-bit data as
-  // 32 bits (value, then k g as x, y, z snorm8), 16-bit data as 64 bits (value, then k g as
-  // snorm16). The kernels interpolate these trilinearly and normalise, as the reference does
-  // with the exact gradients, so the corners weigh by their gradient's magnitude (interpolated
-  // unit normals left a lit floor of 0.0043 RMSE on bonsai). A zero gradient is (0, 0, 0). One
-  // sample's trilinear gather so brings its gradient too; 4 (8) bytes per voxel, as before.
-  //   8-bit: k = 2 s_min (s_min the finest spacing). On that axis every central difference (a
-  //     multiple of 0.5 per voxel) is stored exactly up to 63.5 per voxel, on a coarser axis
-  //     s_a = r s_min within 0.5 stored units (0.25 r data units per voxel). The few gradients
-  //     with a component over 127 / k (bonsai: 1% of its non-zero ones) are shrunk to fit:
-  //     direction kept, magnitude capped. k depends only on the spacing, so a volume's pieces
-  //     (the ParaView plugin's ranks) store the same gradients as the whole.
-  //   16-bit: k = 2 j s_min with the largest whole j that fits the largest component into
-  //     32767 (nothing shrunk; exact on the finest axis, as 8-bit data; ct_head: k = 20), or
-  //     32767 over that component when j = 1 does not fit (within 0.5 / k).
+  // gradient g in stored units per voxel (one-sided on the faces) itself, not its direction,
+  // times one scale per volume k (gradient_scale()) and rounded: 8-bit data as 32 bits (value,
+  // then k g as x, y, z snorm8), 16-bit data as 64 bits (value, then k g as snorm16). The
+  // kernels interpolate these trilinearly, take them to world units (x 1 / spacing per axis)
+  // and normalise, as the reference does with the exact world-unit gradients, so the corners
+  // weigh by their gradient's magnitude (interpolated unit normals left a lit floor of 0.0043
+  // RMSE on bonsai). A zero gradient is (0, 0, 0). One sample's trilinear gather so brings its
+  // gradient too; 4 (8) bytes per voxel, as before. Central differences of integers are
+  // multiples of 0.5, so k = 2 j (j whole) stores them exactly, on every axis whatever the
+  // spacing:
+  //   8-bit: k = 2, exact up to 63.5 per voxel. The few gradients with a larger component
+  //     (bonsai: 0.9% of its non-zero ones) are shrunk to fit: direction kept, magnitude capped.
+  //     k depends on nothing, so a volume's pieces (the ParaView plugin's ranks) store the same
+  //     gradients as the whole.
+  //   16-bit: k = 2 j with the largest whole j that fits the largest component into 32767
+  //     (exact, nothing shrunk; ct_head: k = 20), or 32767 over that component when j = 1 does
+  //     not fit (within 0.5 / k).
   const uint32_t* shaded8() const;
   const uint64_t* shaded16() const;
   size_t shaded_bytes() const { return volume_.voxel_count() * (volume_.is16 ? 8 : 4); }
   // How long building the shading layout took (0 before it was built).
   double shaded_build_ms() const { return shaded_ms_; }
-  // The shading layout's k (above): stored gradient units per (stored value unit per world
-  // unit); for 16-bit data 1 when the volume is constant. Builds the layout.
+  // The shading layout's k (above): stored gradient units per (stored value unit per voxel).
+  // Builds the layout.
   double gradient_scale() const;
   // Gradient opacity's magnitudes (lighting.h Shading::gradient_opacity), built on first use:
   // per voxel, in the plain order, the length of the shading layout's central-difference

@@ -422,8 +422,8 @@ TEST(Camera, PerspectiveFramingFitsTheBoundingSphere) {
 
 // The shading layout and the magnitudes of a ramp big enough (2^20 voxels) to be built by
 // several threads in z slabs (prepared_volume.cpp): every voxel, faces included (one-sided
-// differences of a linear field are exact), holds its value and the one gradient times k (the
-// largest that keeps its largest component, 10, within 32767); every magnitude is the top. Here, not in shading_test, because this executable has the threads label
+// differences of a linear field are exact), holds its value and the one gradient per voxel
+// times k; every magnitude (world units) is the top. Here, not in shading_test, because this executable has the threads label
 // (the TSan pass).
 TEST(ShadingLayout, RampGradientsInEveryVoxel) {
   Volume w;
@@ -438,9 +438,11 @@ TEST(ShadingLayout, RampGradientsInEveryVoxel) {
   const double g[3] = {3 / 1.0, 2 / 2.0, 5 / 0.5}, len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
   uint64_t want_dir = 0;
   const uint64_t* words = pv->shaded16();
-  // k = 2 j s_min with the largest whole j that keeps 10 k within 32767: j = 3276, k = 3276.
-  EXPECT_EQ(pv->gradient_scale(), 3276.0);
-  for (int a = 0; a < 3; ++a) want_dir |= uint64_t(uint16_t(int16_t(std::lround(g[a] * 3276)))) << (16 * (a + 1));
+  // Per voxel (3, 2, 5) times k = 2 j with the largest whole j that keeps 5 k within 32767:
+  // j = 3276, k = 6552.
+  EXPECT_EQ(pv->gradient_scale(), 6552.0);
+  const int per_voxel[3] = {3, 2, 5};
+  for (int a = 0; a < 3; ++a) want_dir |= uint64_t(uint16_t(int16_t(per_voxel[a] * 6552))) << (16 * (a + 1));
   const uint16_t* mags = pv->gradient_magnitude16();
   EXPECT_NEAR(pv->gradient_magnitude_max(), len, 1e-9);
   size_t bad = 0, bad_mag = 0;
@@ -453,20 +455,21 @@ TEST(ShadingLayout, RampGradientsInEveryVoxel) {
 }
 
 // The stored gradients' quantisation (prepared_volume.h), on random data big enough (2^20
-// voxels) to be built by several threads, the central differences computed here in double:
-// - 8-bit, isotropic: k = 2, and every gradient whose components are at most 63.5 is stored as
-//   exactly 2 g; a larger one is shrunk to fit (its largest component is +-127) and its
-//   components are within 0.5 of 2 g times that shrink;
-// - 8-bit, anisotropic: k = 2 s_min, the same bounds, within 0.5 (not exact on coarse axes);
-// - 16-bit, isotropic, gradients up to about 2300: k = 2 j with the largest j that fits (14),
-//   exact, nothing shrunk;
-// - 16-bit, anisotropic, gradients past 16383.75 per voxel: k = 32767 / the largest component,
-//   within 0.5, nothing shrunk, the range filled.
+// voxels) to be built by several threads, the central differences (per voxel) computed here in
+// double:
+// - 8-bit, isotropic and anisotropic (the spacing does not enter): k = 2, and every gradient
+//   whose components are at most 63.5 is stored as exactly 2 g; a larger one is shrunk to fit
+//   (its largest component is +-127) and its components are within 0.5 of 2 g times that
+//   shrink;
+// - 16-bit, gradients up to about 2000: k = 2 j with the largest j that fits (14), exact,
+//   nothing shrunk;
+// - 16-bit, gradients past 16383.75: k = 32767 / the largest component, within 0.5, nothing
+//   shrunk, the range filled.
 TEST(ShadingLayout, StoredGradientsAreTheScaledCentralDifferencesWithinHalfAUnit) {
   for (int variant = 0; variant < 4; ++variant) {
     Volume w;
     w.dims = {128, 96, 88};
-    w.spacing = variant == 0 || variant == 2 ? Vec3{1, 1, 1} : Vec3{0.7, 1.3, 2.5};
+    w.spacing = variant == 0 || variant == 2 ? Vec3{1, 1, 1} : Vec3{0.7, 1.3, 2.5};  // no effect on k g
     w.is16 = variant >= 2;
     w.source_type = w.is16 ? SampleType::u16 : SampleType::u8;
     std::vector<uint32_t> raw(w.voxel_count());
@@ -481,7 +484,6 @@ TEST(ShadingLayout, StoredGradientsAreTheScaledCentralDifferencesWithinHalfAUnit
     auto pv = prepare(w);
     const int q_max = w.is16 ? 32767 : 127;
     const int n[3] = {w.dims[0], w.dims[1], w.dims[2]};
-    const double sp[3] = {w.spacing.x, w.spacing.y, w.spacing.z};
     auto gradient = [&](int x, int y, int z, double g[3]) {
       const int p[3] = {x, y, z};
       for (int a = 0; a < 3; ++a) {
@@ -489,7 +491,7 @@ TEST(ShadingLayout, StoredGradientsAreTheScaledCentralDifferencesWithinHalfAUnit
         if (p[a] > 0) --lo[a];
         if (p[a] + 1 < n[a]) ++hi[a];
         g[a] = (double(w.stored(w.index(hi[0], hi[1], hi[2]))) - double(w.stored(w.index(lo[0], lo[1], lo[2])))) /
-               (hi[a] - lo[a]) / sp[a];
+               (hi[a] - lo[a]);
       }
     };
     double top = 0;
@@ -501,9 +503,8 @@ TEST(ShadingLayout, StoredGradientsAreTheScaledCentralDifferencesWithinHalfAUnit
           for (double c : g) top = std::max(top, std::abs(c));
         }
     const double k = pv->gradient_scale();
-    const double unit = 2 * std::min({sp[0], sp[1], sp[2]});
-    const double j = std::floor(q_max / (unit * top));
-    EXPECT_NEAR(k, !w.is16 ? unit : j >= 1 ? unit * j : q_max / top, 1e-12 * k) << variant;
+    const double j = std::floor(q_max / (2 * top));
+    EXPECT_NEAR(k, !w.is16 ? 2 : j >= 1 ? 2 * j : q_max / top, 1e-12 * k) << variant;
     if (variant == 2) {
       EXPECT_EQ(k, 14.0);
     }
@@ -544,13 +545,13 @@ TEST(ShadingLayout, StoredGradientsAreTheScaledCentralDifferencesWithinHalfAUnit
         }
     EXPECT_LE(worst, 0.5 + 1e-9) << variant;
     EXPECT_EQ(bad_top, 0u) << variant;
-    if (variant == 0 || variant == 2) {
-      EXPECT_EQ(inexact, 0u) << variant;  // isotropic: k g exactly
+    if (variant < 3) {
+      EXPECT_EQ(inexact, 0u) << variant;  // k g exactly
     } else {
       EXPECT_GT(worst, 0.1) << variant;  // the rounding is seen
     }
-    if (variant == 0) {
-      EXPECT_GT(shrunk, 1000u);  // the faces' one-sided differences reach 99
+    if (!w.is16) {
+      EXPECT_GT(shrunk, 1000u) << variant;  // the faces' one-sided differences reach 99
     }
     if (variant != 2) {
       EXPECT_EQ(widest, q_max) << variant;  // the largest component fills the range

@@ -72,15 +72,14 @@ TEST(ShadingRamp, EveryMethodIsDTimesColourPlusSTimesOpacity) {
   const Volume v = ramp_volume();
   auto pv = prepare(v);
   const TransferFunction tf = parse_tf(kTf, "tf");
-  // The exact normal (world units: a / spacing) and the one the volume stores: the gradient
-  // times k = 2 x the finest spacing (0.8), rounded to snorm8: (5, 2, 2), 1.8 degrees off this
-  // gentle anisotropic ramp's (faces included: a linear field's one-sided differences are exact).
+  // The exact normal (world units: a / spacing) and the one the volume stores: the gradient in
+  // voxel units (3, 2, 1) times k = 2, exactly (faces included: a linear field's one-sided
+  // differences are exact), over the spacing in the kernel.
   const Vec3 g{3.0 / 1.0, 2.0 / 1.5, 1.0 / 0.8};
   const Vec3 n = normalize(g);
-  const double k = pv->gradient_scale();
-  EXPECT_NEAR(k, 1.6, 1e-12);
-  const Vec3 nq = normalize(Vec3{std::round(g.x * k), std::round(g.y * k), std::round(g.z * k)});
-  EXPECT_GT(dot(n, nq), 0.999);
+  EXPECT_EQ(pv->gradient_scale(), 2.0);
+  const Vec3 nq = normalize(Vec3{6.0 / 1.0, 4.0 / 1.5, 2.0 / 0.8});
+  EXPECT_GT(dot(n, nq), 0.9999);
   for (bool head : {true, false}) {
     Shading sh = lit();
     if (!head) sh.headlight = false, sh.light_azimuth = -40, sh.light_elevation = 25;
@@ -196,24 +195,34 @@ TEST(ShadingSphere, OpaqueShellIsALambertDisc) {
 // [SECTION] Magnitude-weighted gradients: the raw central differences are interpolated
 
 // f = a(x) + b(x) y on 10 x 8 x 6 voxels, constant along z. Voxel column x = 4 has the gradient
-// (63.5, 0, 0), its neighbour x = 5 has (0, 2, 0): between them the interpolated gradient
-// (1 - t) (63.5, 0, 0) + t (0, 2, 0) points along x until t is close to 1, while interpolated
-// unit normals would turn by 45 degrees at t = 0.5. Every central difference is a multiple of
-// 0.5 and the largest is 63.5, so the stored gradients are exactly 2 g.
-Volume two_gradient_volume() {
+// (63.5, 0, 0) per voxel, its neighbour x = 5 has (0, 2, 0): between them the interpolated
+// gradient (1 - t) (63.5, 0, 0) + t (0, 2, 0) points along x until t is close to 1, while
+// interpolated unit normals would turn by 45 degrees at t = 0.5. Every central difference is a
+// multiple of 0.5 and the largest is 63.5, so the stored gradients are exactly 2 g (8-bit) or
+// 2 j g (16-bit: j = 258). With spacing, the world gradient is g / spacing.
+Volume two_gradient_volume(bool is16, Vec3 spacing) {
   const int a[10] = {60, 60, 60, 60, 120, 187, 120, 120, 120, 120};
   const int b[10] = {2, 2, 2, 2, 0, 2, 0, 0, 0, 0};
   Volume v;
   v.dims = {10, 8, 6};
-  v.data8.resize(v.voxel_count());
+  v.spacing = spacing;
+  v.is16 = is16;
+  v.source_type = is16 ? SampleType::u16 : SampleType::u8;
+  if (is16) v.data16.resize(v.voxel_count());
+  else v.data8.resize(v.voxel_count());
   for (int z = 0; z < v.dims[2]; ++z)
     for (int y = 0; y < v.dims[1]; ++y)
-      for (int x = 0; x < v.dims[0]; ++x) v.data8[v.index(x, y, z)] = uint8_t(a[x] + b[x] * y);
+      for (int x = 0; x < v.dims[0]; ++x) {
+        const int f = a[x] + b[x] * y;
+        if (is16) v.data16[v.index(x, y, z)] = uint16_t(f);
+        else v.data8[v.index(x, y, z)] = uint8_t(f);
+      }
   v.name = "two-gradients";
   return v;
 }
 
-// The central difference (one-sided on the faces) of v at voxel (x, y, z), in double.
+// The central difference (one-sided on the faces) of v at voxel (x, y, z) in world units, in
+// double.
 Vec3 central_difference(const Volume& v, int x, int y, int z) {
   double g[3];
   const int p[3] = {x, y, z};
@@ -221,7 +230,8 @@ Vec3 central_difference(const Volume& v, int x, int y, int z) {
     int lo[3] = {x, y, z}, hi[3] = {x, y, z};
     if (p[ax] > 0) --lo[ax];
     if (p[ax] + 1 < v.dims[size_t(ax)]) ++hi[ax];
-    g[ax] = (v.value(v.index(hi[0], hi[1], hi[2])) - v.value(v.index(lo[0], lo[1], lo[2]))) / (hi[ax] - lo[ax]);
+    g[ax] = (v.value(v.index(hi[0], hi[1], hi[2])) - v.value(v.index(lo[0], lo[1], lo[2]))) / (hi[ax] - lo[ax]) /
+            v.spacing[ax];
   }
   return {g[0], g[1], g[2]};
 }
@@ -229,62 +239,65 @@ Vec3 central_difference(const Volume& v, int x, int y, int z) {
 // An orthographic view down -z through the volume, each ray at one (x, y): every sample of a
 // ray has the same gradient, so each pixel is D x unlit colour + S x unlit opacity with {D, S} of
 // the bilinear interpolation of the four columns' central differences around (x, y) (or of their
-// unit normals, which this must not match).
+// unit normals, which this must not match). 8-bit isotropic, and 16-bit with x spacing 0.5.
 TEST(ShadingGradients, TheInterpolatedGradientIsWeightedByTheCornersMagnitudes) {
-  const Volume v = two_gradient_volume();
-  auto pv = prepare(v);
-  EXPECT_EQ(pv->gradient_scale(), 2.0);
-  const TransferFunction tf = test::constant_tf(0.15, 0.9, 0.6, 0.3);
-  Shading sh = lit();
-  sh.headlight = false, sh.light_azimuth = 90, sh.light_elevation = 80;  // nearly along +y
-  OrbitParams op;
-  op.ortho = true;
-  const Camera cam = orbit_camera(op, v.bounding_radius());
-  const int W = 96;
-  const double half = v.bounding_radius();
-  for (Isa isa : isas())
-    for (Method m : kAllMethods) {
-      if (m == Method::reference && isa != Isa::scalar) continue;
-      Scene s = make_scene(pv, tf, m, 0.5, std::nullopt, std::nullopt, 256, true);
-      RenderOptions o = opts(m, W, W);
-      o.isa = isa;
-      const Frame unlit = test::render(s, cam, o);
-      o.shading = sh;
-      const Frame shaded = test::render(s, cam, o);
-      float worst = 0, worst_unit = 0;
-      int counted = 0;
-      for (int py = 0; py < W; ++py)
-        for (int px = 0; px < W; ++px) {
-          // Pixel centre -> voxel coordinates (the box is centred on the origin).
-          const double x = ((px + 0.5) / W * 2 - 1) * half + 4.5, y = (1 - (py + 0.5) / W * 2) * half + 3.5;
-          if (x < 0.25 || x > 8.75 || y < 0.25 || y > 6.75) continue;
-          const int ix = std::min(int(x), 8), iy = std::min(int(y), 6);
-          const double fx = x - ix, fy = y - iy;
-          Vec3 g{0, 0, 0}, u{0, 0, 0};
-          for (int k = 0; k < 4; ++k) {
-            const Vec3 gc = central_difference(v, ix + (k & 1), iy + (k >> 1), 0);
-            const double w = ((k & 1) ? fx : 1 - fx) * ((k & 2) ? fy : 1 - fy);
-            g = g + gc * w;
-            if (length(gc) > 0) u = u + normalize(gc) * w;
+  for (bool is16 : {false, true}) {
+    const Volume v = two_gradient_volume(is16, is16 ? Vec3{0.5, 1, 1} : Vec3{1, 1, 1});
+    auto pv = prepare(v);
+    EXPECT_EQ(pv->gradient_scale(), is16 ? 516.0 : 2.0);
+    const TransferFunction tf = test::constant_tf(0.15, 0.9, 0.6, 0.3);
+    Shading sh = lit();
+    sh.headlight = false, sh.light_azimuth = 90, sh.light_elevation = 80;  // nearly along +y
+    OrbitParams op;
+    op.ortho = true;
+    const Camera cam = orbit_camera(op, v.bounding_radius());
+    const int W = 96;
+    const double half = v.bounding_radius();
+    for (Isa isa : isas())
+      for (Method m : kAllMethods) {
+        if (m == Method::reference && isa != Isa::scalar) continue;
+        Scene s = make_scene(pv, tf, m, 0.5, std::nullopt, std::nullopt, 256, true);
+        RenderOptions o = opts(m, W, W);
+        o.isa = isa;
+        const Frame unlit = test::render(s, cam, o);
+        o.shading = sh;
+        const Frame shaded = test::render(s, cam, o);
+        float worst = 0, worst_unit = 0;
+        int counted = 0;
+        for (int py = 0; py < W; ++py)
+          for (int px = 0; px < W; ++px) {
+            // Pixel centre -> voxel coordinates (the box is centred on the origin).
+            const double x = ((px + 0.5) / W * 2 - 1) * half / v.spacing.x + 4.5;
+            const double y = (1 - (py + 0.5) / W * 2) * half + 3.5;
+            if (x < 0.25 || x > 8.75 || y < 0.25 || y > 6.75) continue;
+            const int ix = std::min(int(x), 8), iy = std::min(int(y), 6);
+            const double fx = x - ix, fy = y - iy;
+            Vec3 g{0, 0, 0}, u{0, 0, 0};
+            for (int k = 0; k < 4; ++k) {
+              const Vec3 gc = central_difference(v, ix + (k & 1), iy + (k >> 1), 0);
+              const double w = ((k & 1) ? fx : 1 - fx) * ((k & 2) ? fy : 1 - fy);
+              g = g + gc * w;
+              if (length(gc) > 0) u = u + normalize(gc) * w;
+            }
+            double D = sh.ambient, S = 0, Du = sh.ambient, Su = 0;
+            if (length(g) > 0) expected_light(sh, cam, normalize(g), D, S);
+            if (length(u) > 0) expected_light(sh, cam, normalize(u), Du, Su);
+            const float* p = shaded.pixel(px, py);
+            const float* q = unlit.pixel(px, py);
+            for (int ch = 0; ch < 3; ++ch) {
+              worst = std::max(worst, float(std::abs(p[ch] - (D * q[ch] + S * q[3]))));
+              worst_unit = std::max(worst_unit, float(std::abs(p[ch] - (Du * q[ch] + Su * q[3]))));
+            }
+            ++counted;
           }
-          double D = sh.ambient, S = 0, Du = sh.ambient, Su = 0;
-          if (length(g) > 0) expected_light(sh, cam, normalize(g), D, S);
-          if (length(u) > 0) expected_light(sh, cam, normalize(u), Du, Su);
-          const float* p = shaded.pixel(px, py);
-          const float* q = unlit.pixel(px, py);
-          for (int ch = 0; ch < 3; ++ch) {
-            worst = std::max(worst, float(std::abs(p[ch] - (D * q[ch] + S * q[3]))));
-            worst_unit = std::max(worst_unit, float(std::abs(p[ch] - (Du * q[ch] + Su * q[3]))));
-          }
-          ++counted;
-        }
-      const std::string name = std::string(isa_name(isa)) + " " + method_name(m);
-      EXPECT_GT(counted, 2000) << name;
-      // Float rounding of the ray positions and the interpolation.
-      EXPECT_LT(worst, 1e-4f) << name;
-      // Unit normals, interpolated, are far off between the two columns.
-      EXPECT_GT(worst_unit, 0.1f) << name;
-    }
+        const std::string name = std::string(isa_name(isa)) + " " + method_name(m) + (is16 ? " 16-bit" : "");
+        EXPECT_GT(counted, is16 ? 1000 : 2000) << name;
+        // Float rounding of the ray positions and the interpolation.
+        EXPECT_LT(worst, 1e-4f) << name;
+        // Unit normals, interpolated, are far off between the two columns.
+        EXPECT_GT(worst_unit, 0.1f) << name;
+      }
+  }
 }
 
 // [SECTION] Zero gradient: ambient only, no NaN

@@ -39,7 +39,7 @@ inline F trilerp_v(const F c[8], F fx, F fy, F fz) {
 // The frame's constants of the gradients and gradient opacity (KernelContext's shading fields).
 struct ShadeConsts {
   Store cell_store = Store::plain8;  // cell: the samples' layout
-  F grad_scale[3];                   // cell: voxel -> world units
+  F grad_scale[3];                   // voxel -> world units (1 / spacing), every gradient
   F value_scale;                     // cell: data units per stored unit
   const uint16_t* gmag = nullptr;    // precomputed: the magnitudes (PreparedVolume::gradient_magnitude16)
   F gmag_scale, go_lo, go_inv;
@@ -110,7 +110,7 @@ __attribute__((noinline)) void sample_grad_v(const Consts& k, const ShadeConsts&
       q[1][c] = to_f(sra<16>(sll<16>(hi)));
       q[2][c] = to_f(sra<16>(hi));
     }
-    for (int a = 0; a < 3; ++a) o.g[a] = trilerp_v(q[a], fx, fy, fz);
+    for (int a = 0; a < 3; ++a) o.g[a] = trilerp_v(q[a], fx, fy, fz) * sk.grad_scale[a];  // voxel -> world
   }
   const F sv = trilerp_v(v, fx, fy, fz);
   o.s = k.identity ? sv : vmin(vmax(sv * k.scale + k.offset, fset(0.0f)), k.top);
@@ -129,7 +129,7 @@ inline void grad_v(const ShadeConsts& sk, LitV& o) {
       q[1][c] = to_f(sra<24>(sll<8>(o.w[c])));
       q[2][c] = to_f(sra<24>(o.w[c]));
     }
-    for (int a = 0; a < 3; ++a) o.g[a] = trilerp_v(q[a], o.fx, o.fy, o.fz);
+    for (int a = 0; a < 3; ++a) o.g[a] = trilerp_v(q[a], o.fx, o.fy, o.fz) * sk.grad_scale[a];  // voxel -> world
   } else if constexpr (S == GStore::cell) {
     const F* v = o.cv;
     const F dx[4] = {v[1] - v[0], v[3] - v[2], v[5] - v[4], v[7] - v[6]};
