@@ -119,6 +119,10 @@ void ViewerWindow::open_window() {
   if (!glfwInit())
     throw Error("cannot open a window: " + glfw_error_text + " (DISPLAY=" + (display ? display : "") +
                 "); use 'tauview render' for headless images");
+  // The volume loads while the window, the GL context (llvmpipe's libraries) and ImGui start:
+  // on 2 cores the two overlap, and the first image came about 100 ms later when the load
+  // waited for them.
+  controller_.start();
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -429,7 +433,6 @@ int ViewerWindow::run() {
   g.enabled = layout_.governor;
   if (layout_.target_fps == 15 || layout_.target_fps == 30 || layout_.target_fps == 60) g.target_fps = layout_.target_fps;
   controller_.set_governor(g);
-  controller_.start();
   while (!glfwWindowShouldClose(window_) && controller_.exit_code() < 0) {
     frame();
     wait_for_events();
