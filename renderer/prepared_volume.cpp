@@ -244,7 +244,8 @@ void build_magnitudes(const Volume& v, const std::vector<T>& src, uint16_t* out,
   const double top = *std::max_element(tops.begin(), tops.end());
   const double q = top > 0 ? 65535.0 / top : 0.0;
   for_each_slab(v.dims[2], parts, [&](int, int z0, int z1) {
-    for_each_gradient(v, src, z0, z1, true, [&](size_t i, const double g[3]) { out[i] = uint16_t(std::lround(mag(g) * q)); });
+    for_each_gradient(v, src, z0, z1, true,
+                      [&](size_t i, const double g[3]) { out[i] = uint16_t(std::lround(mag(g) * q)); });
   });
   max_out = top;
 }

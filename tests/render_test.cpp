@@ -423,8 +423,8 @@ TEST(Camera, PerspectiveFramingFitsTheBoundingSphere) {
 // The shading layout and the magnitudes of a ramp big enough (2^20 voxels) to be built by
 // several threads in z slabs (prepared_volume.cpp): every voxel, faces included (one-sided
 // differences of a linear field are exact), holds its value and the one gradient per voxel
-// times k; every magnitude (world units) is the top. Here, not in shading_test, because this executable has the threads label
-// (the TSan pass).
+// times k; every magnitude (world units) is the top. Here, not in shading_test, because this
+// executable has the threads label (the TSan pass).
 TEST(ShadingLayout, RampGradientsInEveryVoxel) {
   Volume w;
   w.dims = {64, 128, 128};
@@ -477,7 +477,8 @@ TEST(ShadingLayout, StoredGradientsAreTheScaledCentralDifferencesWithinHalfAUnit
     for (size_t i = 0; i < raw.size(); ++i) {
       state = state * 6364136223846793005ull + 1442695040888963407ull;
       // A ramp along x with noise: gradients of every size, some over 63.5 (8-bit faces).
-      raw[i] = uint32_t((i % 128) * (w.is16 ? 300 : 1) + (state >> 33) % (variant == 3 ? 20000 : variant == 2 ? 2000 : 100));
+      const uint64_t noise = variant == 3 ? 20000 : variant == 2 ? 2000 : 100;
+      raw[i] = uint32_t((i % 128) * (w.is16 ? 300 : 1) + (state >> 33) % noise);
     }
     if (w.is16) w.data16.assign(raw.begin(), raw.end());
     else w.data8.assign(raw.begin(), raw.end());
