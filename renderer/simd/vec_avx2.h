@@ -98,6 +98,22 @@ inline void load64_lanes(const void* p, I idx, I& lo, I& hi) {
   load64_at<Scale>(p, ix, lo, hi);
 }
 
+// One 32-bit word per lane at byte offset Scale * ix[lane] from p (indices already stored).
+template <int Scale>
+inline I load32_at(const void* p, const int* ix) {
+  const char* b = static_cast<const char*>(p);
+  auto w = [&](int l) {
+    int v;
+    __builtin_memcpy(&v, b + size_t(unsigned(ix[l])) * Scale, 4);
+    return v;
+  };
+  __m128i lo = _mm_cvtsi32_si128(w(0)), hi = _mm_cvtsi32_si128(w(4));
+  lo = _mm_insert_epi32(lo, w(1), 1), hi = _mm_insert_epi32(hi, w(5), 1);
+  lo = _mm_insert_epi32(lo, w(2), 2), hi = _mm_insert_epi32(hi, w(6), 2);
+  lo = _mm_insert_epi32(lo, w(3), 3), hi = _mm_insert_epi32(hi, w(7), 3);
+  return {_mm256_inserti128_si256(_mm256_castsi128_si256(lo), hi, 1)};
+}
+
 // Scalar loads rather than two vpgatherdq (AMD's gathers are microcoded, as AVX-512's
 // gather64 found): Table 1 preint-full d = 0.9 on the redundant layout 10% faster per frame.
 inline void gather64(const uint64_t* p, I idx, I& lo, I& hi) { load64_lanes<8>(p, idx, lo, hi); }

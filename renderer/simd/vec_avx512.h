@@ -61,6 +61,11 @@ inline void store_lanes(int (&ix)[W], I idx) {
 
 // 32-bit gathers: p + idx * Scale bytes.
 template <int Scale> inline I gather32(const void* p, I idx) { return {_mm512_i32gather_epi32(idx.v, p, Scale)}; }
+// The same from indices already stored (store_lanes): still one hardware gather here (AVX2
+// and SSE4 load the lanes one by one; this kernel is not measured on this VM).
+template <int Scale> inline I load32_at(const void* p, const int* ix) {
+  return {_mm512_i32gather_epi32(_mm512_load_si512(ix), p, Scale)};
+}
 
 // One 64-bit word per lane at byte offset Scale * idx from p: lo = bits 0-31 of each lane's
 // word, hi = bits 32-63. Sixteen scalar loads and inserts, not two vpgatherdq: AMD's gathers are

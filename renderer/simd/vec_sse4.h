@@ -59,13 +59,17 @@ inline I sel(M m, I a, I b) {
   return {_mm_castps_si128(_mm_blendv_ps(_mm_castsi128_ps(b.v), _mm_castsi128_ps(a.v), m.v))};
 }
 
-template <int Scale> inline I gather32(const void* p, I idx) {
-  alignas(16) int ix[4];
-  istore(ix, idx);
+// One 32-bit word per lane at byte offset Scale * ix[lane] from p (indices already stored).
+template <int Scale> inline I load32_at(const void* p, const int* ix) {
   const unsigned char* b = static_cast<const unsigned char*>(p);
   int v[4];
   for (int l = 0; l < 4; ++l) __builtin_memcpy(&v[l], b + ptrdiff_t(ix[l]) * Scale, 4);
   return {_mm_setr_epi32(v[0], v[1], v[2], v[3])};
+}
+template <int Scale> inline I gather32(const void* p, I idx) {
+  alignas(16) int ix[4];
+  istore(ix, idx);
+  return load32_at<Scale>(p, ix);
 }
 
 // One 64-bit word per lane at byte offset Scale * ix[lane] from p (indices already stored).
