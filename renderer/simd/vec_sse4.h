@@ -106,6 +106,10 @@ inline void store_lanes(int (&ix)[W], I idx) {
 
 // Table rows in quads (see vec_avx2.h): quad register l is lane l's 4 floats at
 // t + 4 ix[l] + off.
-template <int l> __attribute__((always_inline)) inline F quad_at(const float* t, const int* ix, int off) { return {_mm_loadu_ps(t + 4 * ix[l] + off)}; }
+template <int l> __attribute__((always_inline)) inline F quad_at(const float* t, const int* ix, int off) {
+  return {_mm_loadu_ps(t + 4 * ix[l] + off)};
+}
 template <int l> __attribute__((always_inline)) inline F spread(F f) { return {_mm_shuffle_ps(f.v, f.v, l * 0x55)}; }
-__attribute__((always_inline)) inline void transpose_quads(F r[4]) { _MM_TRANSPOSE4_PS(r[0].v, r[1].v, r[2].v, r[3].v); }
+__attribute__((always_inline)) inline void transpose_quads(F r[4]) {
+  _MM_TRANSPOSE4_PS(r[0].v, r[1].v, r[2].v, r[3].v);
+}
