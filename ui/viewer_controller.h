@@ -97,7 +97,10 @@ class ViewerController {
   bool start_load(const std::string& spec, const RawOptions& raw);
   // Takes a finished load: installs its volume, or reports its error (the previous volume stays).
   void poll();
-  bool loading() const { return loader_.loading(); }
+  // True until poll() has taken the load's result: a caller that sees it false also sees the
+  // load's outcome (the volume installed, or the error shown). loader_.loading() alone turns
+  // false before poll() takes the result, which let ui_viewer_controller_test see neither.
+  bool loading() const { return loader_.loading() || loader_.result_ready(); }
   double load_progress() const { return loader_.progress(); }
   const std::string& loading_spec() const { return loader_.spec(); }
   const std::optional<LoadedVolume>& volume() const { return volume_; }

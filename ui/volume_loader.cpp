@@ -89,6 +89,11 @@ void VolumeLoader::set_on_done(std::function<void()> f) {
   on_done_ = std::move(f);
 }
 
+bool VolumeLoader::result_ready() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return result_.has_value();
+}
+
 std::optional<VolumeLoader::Result> VolumeLoader::take() {
   std::lock_guard<std::mutex> lock(mutex_);
   std::optional<Result> r = std::move(result_);

@@ -56,6 +56,9 @@ class VolumeLoader {
     std::string error;
   };
   std::optional<Result> take();
+  // A finished result is waiting for take(). loading() turns false when the result is stored,
+  // before anyone has taken it.
+  bool result_ready() const;
   // Called on the loader's thread when a result is ready (the viewer wakes its event loop:
   // waiting for the next 0.1 s poll delayed the first view). Empty: nothing is called after
   // set_on_done returns.
@@ -67,7 +70,7 @@ class VolumeLoader {
   std::atomic<bool> loading_{false};
   std::atomic<double> progress_{0};
   std::string spec_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::optional<Result> result_;
 };
 
