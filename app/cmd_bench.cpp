@@ -17,6 +17,10 @@ namespace {
 // options, --tf and an explicit --threshold) replaces the four volumes, --size the view.
 int run_interactive(const bench::BenchConfig& b, bool threshold_given, double target_fps, bool json) {
   const Settings& s = b.settings;
+  // The interactive scene renders its volumes unlit; a --shade it ignored gave unlit figures
+  // that read as lit ones.
+  if (s.shading.on || s.shading.gradient_opacity)
+    throw Error("--scene interactive renders unlit: --shade and --gradient-opacity are not measured by it");
   bench::InteractiveConfig c;
   if (!s.volume.empty()) {
     bench::InteractiveVolume iv;

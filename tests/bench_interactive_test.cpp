@@ -72,5 +72,15 @@ TEST(BenchInteractive, CommandLineWritesTheInteractiveArray) {
   check_shape(*j.find("interactive"), "builtin:nested-spheres");
 }
 
+TEST(BenchInteractive, ShadingIsRefusedNotIgnored) {
+  // The scene renders unlit: --shade must fail with one line, not print unlit figures.
+  for (const char* opt : {"--shade", "--gradient-opacity 1,2"}) {
+    const test::RunResult r = test::run_tauview(
+        std::string("bench --scene interactive --volume builtin:nested-spheres --size 48x40 --quiet ") + opt, true);
+    EXPECT_NE(r.status, 0) << opt;
+    EXPECT_NE(r.out.find("renders unlit"), std::string::npos) << opt << ": " << r.out;
+  }
+}
+
 }  // namespace
 }  // namespace tauview
