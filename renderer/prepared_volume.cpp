@@ -171,31 +171,19 @@ void for_each_gradient(const Volume& v, const std::vector<T>& src, int z0, int z
 }
 
 // The largest |component| of the central differences in voxel units over every voxel (faces
-// included), from the integer differences: per axis, twice the difference (the central
-// difference's numerator, or twice the one-sided one), its maximum per slab, then the slabs'
-// maximum (the same whatever the number of slabs).
+// included): its maximum per slab, then the slabs' maximum (the same whatever the number of
+// slabs; the differences of integers over 1 or 2 are exact in double).
 template <class T>
 double max_gradient_component(const Volume& v, const std::vector<T>& src) {
-  const int n[3] = {v.dims[0], v.dims[1], v.dims[2]};
-  const size_t stride[3] = {1, size_t(n[0]), size_t(n[0]) * size_t(n[1])};
   const int parts = slab_parts(v);
-  std::vector<int64_t> tops(size_t(parts), 0);
-  for_each_slab(n[2], parts, [&](int part, int z0, int z1) {
-    int64_t& top = tops[size_t(part)];
-    for (int z = z0; z < z1; ++z)
-      for (int y = 0; y < n[1]; ++y)
-        for (int x = 0; x < n[0]; ++x) {
-          const int p[3] = {x, y, z};
-          const size_t i = v.index(x, y, z);
-          for (int a = 0; a < 3; ++a) {
-            const bool has_lo = p[a] > 0, has_hi = p[a] + 1 < n[a];
-            const size_t lo = has_lo ? i - stride[a] : i, hi = has_hi ? i + stride[a] : i;
-            const int64_t d = std::abs(int64_t(src[hi]) - int64_t(src[lo]));
-            top = std::max(top, has_lo && has_hi ? d : 2 * d);
-          }
-        }
+  std::vector<double> tops(size_t(parts), 0.0);
+  for_each_slab(v.dims[2], parts, [&](int part, int z0, int z1) {
+    double& top = tops[size_t(part)];
+    for_each_gradient(v, src, z0, z1, false, [&](size_t, const double g[3]) {
+      top = std::max({top, std::abs(g[0]), std::abs(g[1]), std::abs(g[2])});
+    });
   });
-  return double(*std::max_element(tops.begin(), tops.end())) * 0.5;
+  return *std::max_element(tops.begin(), tops.end());
 }
 
 // The shading layout's scale k (prepared_volume.h gradient_scale()). Central differences of the
