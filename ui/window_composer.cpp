@@ -36,6 +36,22 @@ struct SubDrawData {
   }
 };
 
+// Redraws the bound framebuffer inside `damage` only: a cleared box and every list of `rest`
+// clipped to it, in the same order as a whole redraw, so the box gets the pixels a whole redraw
+// would. The lists' clip rectangles are restored as ImGui made them.
+void redraw_damage(SubDrawData& rest, const ImDrawData& dd, const PxRect& damage, std::array<float, 3> bg, int fb_w,
+                   int fb_h) {
+  clear_box(damage, bg, fb_h);
+  std::vector<ImVec4> clips;
+  for (ImDrawList* l : rest.lists)
+    for (const ImDrawCmd& cmd : l->CmdBuffer) clips.push_back(cmd.ClipRect);
+  for (ImDrawList* l : rest.lists) clip_list_to(*l, dd, damage, fb_w, fb_h);
+  ImGui_ImplOpenGL3_RenderDrawData(rest.get());
+  size_t k = 0;
+  for (ImDrawList* l : rest.lists)
+    for (ImDrawCmd& cmd : l->CmdBuffer) cmd.ClipRect = clips[k++];
+}
+
 }  // namespace
 
 WindowComposer::~WindowComposer() {
@@ -110,18 +126,8 @@ WindowComposer::Result WindowComposer::draw(ImDrawData& dd, const char* view_own
   const PxRect damage = ensure(cache_, fb_w, fb_h) ? all : plan.damage;
   gl::Viewport(0, 0, fb_w, fb_h);
   if (!damage.empty()) {
-    // Redraw the cache inside the damage only: a cleared box and every list clipped to it, in
-    // the same order as a whole redraw, so the box gets the pixels a whole redraw would.
     gl::BindFramebuffer(GL_FRAMEBUFFER, cache_.fbo);
-    clear_box(damage, bg, fb_h);
-    std::vector<ImVec4> clips;  // the lists as ImGui made them, restored below
-    for (ImDrawList* l : rest.lists)
-      for (const ImDrawCmd& cmd : l->CmdBuffer) clips.push_back(cmd.ClipRect);
-    for (ImDrawList* l : rest.lists) clip_list_to(*l, dd, damage, fb_w, fb_h);
-    ImGui_ImplOpenGL3_RenderDrawData(rest.get());
-    size_t k = 0;
-    for (ImDrawList* l : rest.lists)
-      for (ImDrawCmd& cmd : l->CmdBuffer) cmd.ClipRect = clips[k++];
+    redraw_damage(rest, dd, damage, bg, fb_w, fb_h);
     res.cache_px = damage.area();
   }
   tracker_.commit();
@@ -162,15 +168,7 @@ WindowComposer::Result WindowComposer::draw_in_window(ImDrawData& dd, const Comp
   gl::BindFramebuffer(GL_FRAMEBUFFER, out_fbo);
   gl::Viewport(0, 0, fb_w, fb_h);
   if (!plan.damage.empty()) {
-    clear_box(plan.damage, bg, fb_h);
-    std::vector<ImVec4> clips;
-    for (ImDrawList* l : rest.lists)
-      for (const ImDrawCmd& cmd : l->CmdBuffer) clips.push_back(cmd.ClipRect);
-    for (ImDrawList* l : rest.lists) clip_list_to(*l, dd, plan.damage, fb_w, fb_h);
-    ImGui_ImplOpenGL3_RenderDrawData(rest.get());
-    size_t k = 0;
-    for (ImDrawList* l : rest.lists)
-      for (ImDrawCmd& cmd : l->CmdBuffer) cmd.ClipRect = clips[k++];
+    redraw_damage(rest, dd, plan.damage, bg, fb_w, fb_h);
     res.cache_px = plan.damage.area();
   }
   tracker_.commit();
