@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "frame_governor.h"
@@ -193,4 +194,32 @@ TEST(FrameGovernor, OneSlowIntervalDoesNotShrinkTheFrames) {
   EXPECT_EQ(g.overhead_ms(), 6);
   g.report_overhead(-1), g.report_overhead(NAN);  // ignored
   EXPECT_EQ(g.overhead_ms(), 6);
+}
+
+TEST(FrameGovernor, AViewDependentCostDoesNotDropTheScaleToTheFloor) {
+  // An orbit: the cost per pixel follows the view (+-15% over 40 frames) with +-4% noise on top,
+  // as bonsai with its TF does while it turns, 1 ms fixed, 52 ms for the full image, 3 ms of
+  // every interval outside the render. The budget is met near scale 0.72. The scale changes by
+  // a few per cent at a time (hysteresis), so the frame sizes barely differ while the cost moves
+  // with the view: a least-squares split of such frames into fixed + per pixel can read the
+  // view's change as a large fixed part, and a governor that trusts it answers a small overshoot
+  // with a frame at the floor (issue 10 (d): 0.30 at one frame of the bonsai orbit).
+  const int W = 875, H = 756;
+  const double fixed = 1, per_px = 51.0 / (W * H), overhead = 3;
+  FrameGovernor g;
+  g.begin_interaction(W, H);
+  uint32_t rng = 12345;
+  double lowest = 1;
+  for (int i = 0; i < 400; ++i) {
+    const GovernorChoice c = g.next(W, H);
+    if (i >= 5) lowest = std::min(lowest, c.scale);
+    int w, h;
+    FrameGovernor::scaled_size(W, H, c.scale, w, h);
+    rng = rng * 1664525u + 1013904223u;
+    const double noise = 1 + 0.04 * (double(rng >> 8) / double(1u << 24) * 2 - 1);
+    const double view = 1 + 0.15 * std::sin(2 * std::acos(-1.0) * i / 40.0);
+    g.report(double(w) * h, c.step_factor, (fixed + per_px * w * h * view) * noise);
+    g.report_overhead(overhead);
+  }
+  EXPECT_GE(lowest, 0.55);
 }

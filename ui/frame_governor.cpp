@@ -15,17 +15,24 @@ void CostModel::add(double work, double ms) {
   ++frames_;
   const double mx = sx_ / sw_, my = sy_ / sw_;
   const double var = sxx_ / sw_ - mx * mx;
-  // Frame sizes that differ by under ~3% carry no information on the split between the parts.
-  if (var > 1e-3 * mx * mx) {
+  // Only frame sizes that differ by kMinSpread (relative standard deviation) carry information
+  // on the split between the parts: the hysteresis moves the size by a few per cent while the
+  // cost per pixel follows the view (an orbit: +-15%), and a fit over such frames read the
+  // view's change as a fixed part of 25-29 ms of a 30 ms frame (issue 10 (d)).
+  if (var > kMinSpread * kMinSpread * mx * mx) {
     const double slope = (sxy_ / sw_ - mx * my) / var;
     const double icept = my - slope * mx;
     if (slope > 0 && icept >= 0) {
-      fixed_ = icept, per_pixel_ = slope;
+      // A fixed part above kMaxFixedShare of the frames' mean is noise too (a frame's fixed
+      // work, its set-up and the threads' wake-up, is a millisecond or two): through the mean,
+      // with the fixed part capped.
+      fixed_ = std::min(icept, kMaxFixedShare * my);
+      per_pixel_ = (my - fixed_) / mx;
       return;
     }
     // Noise made the fit unphysical (a negative part): fall through to the proportional one.
   }
-  fixed_ = std::clamp(fixed_, 0.0, 0.9 * my);
+  fixed_ = std::clamp(fixed_, 0.0, kMaxFixedShare * my);
   per_pixel_ = (my - fixed_) / mx;
 }
 

@@ -5,7 +5,9 @@
 // The cost model is fitted to the measured render times: ms = fixed + per_pixel * work, work =
 // pixels x (kStepFreeShare + (1 - kStepFreeShare) / step_factor), by a weighted least-squares
 // fit whose old frames decay (volumes, TFs and the machine's load change as the user works).
-// With one distinct frame size only, the fixed part keeps its last estimate.
+// Over frames of nearly one size (under 10% apart) the fixed part keeps its last estimate, and
+// it never exceeds half the frames' mean time: the cost per pixel changes with the view, and a
+// fit that reads that change as a fixed part answers a small overshoot with a drastic cut.
 //
 // Why not work = pixels / step_factor: a larger sample distance takes proportionally fewer
 // samples, but a ray's set-up, its walk through ESS's empty space and its packet's iteration
@@ -50,6 +52,10 @@ inline double frame_work(double pixels, double step_factor) {
 class CostModel {
  public:
   static constexpr double kDecay = 0.8;
+  // The fit splits fixed from per-pixel cost only over frames whose sizes spread by this much
+  // (relative standard deviation), and keeps the fixed part under this share of their mean
+  // time; otherwise the fixed part keeps its last estimate (frame_governor.cpp).
+  static constexpr double kMinSpread = 0.1, kMaxFixedShare = 0.5;
   void add(double work, double ms);
   double predict(double work) const { return fixed_ + per_pixel_ * work; }
   // The work that costs `ms` (0 when even the fixed part exceeds it).
