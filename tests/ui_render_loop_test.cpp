@@ -503,6 +503,33 @@ TEST(RenderLoop, GovernorOffRendersFullQualityAndTheLastFrameIsFinal) {
   EXPECT_EQ(exact_pixels(*frames.back().frame, reference_of(v)), size_t(90 * 70));
 }
 
+TEST(RenderLoop, ALightingChangeAtTheReleaseIsRenderedNotTheFrameOnScreen) {
+  // A lighting slider changes the options, not the scene: the full-quality governed frame on
+  // screen (unlit) is not the final image of the released view (lit), which must be rendered.
+  SceneParams p;
+  p.method = Method::preint;
+  p.threshold = 20.0;
+  p.shade = true;  // the tables carry the lit ones; unlit views of it render too
+  const BuiltScene b = build_scene(test::spheres(), default_tf(test::spheres()->volume()), p);
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); });
+  rec.loop = &loop;
+  GovernorSettings off;
+  off.enabled = false;
+  loop.set_governor(off);
+  const ViewState unlit = view_of(b, 90, 70, 20);
+  ViewState lit = unlit;
+  lit.options.shading.on = true;
+  loop.interact(InputPhase::start, unlit);
+  for (int i = 0; i < 20000 && !loop.latest().frame; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_TRUE(loop.latest().frame);
+  loop.interact(InputPhase::end, lit);
+  ASSERT_TRUE(loop.wait_final(60));
+  const Frame want = reference_of(lit);
+  ASSERT_NE(want.rgba, reference_of(unlit).rgba);
+  EXPECT_EQ(exact_pixels(*loop.latest().frame, want), size_t(90 * 70));
+}
+
 TEST(RenderLoop, ErrorsArePublishedAndShutdownMidRefinementIsClean) {
   const BuiltScene b = spheres_scene();
   {

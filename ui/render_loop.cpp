@@ -45,7 +45,9 @@ bool same_image(const ViewState& a, const ViewState& b) {
   const RenderOptions &x = a.options, &y = b.options;
   return a.scene == b.scene && same_camera(a.camera, b.camera) && aw == bw && ah == bh && x.method == y.method &&
          x.ert == y.ert && x.ess == y.ess && x.threshold_skip == y.threshold_skip && x.threads == y.threads &&
-         x.isa == y.isa && x.layout == y.layout && x.reference_step == y.reference_step;
+         x.isa == y.isa && x.layout == y.layout && x.reference_step == y.reference_step &&
+         // the lighting is an option, not part of the scene (a slider changes only it)
+         x.shading == y.shading && x.gradient_budget == y.gradient_budget;
 }
 
 double ms_since(std::chrono::steady_clock::time_point t) {
