@@ -23,6 +23,7 @@
 #include "error.h"
 #include "render_loop.h"
 #include "scene_builder.h"
+#include "session.h"
 
 namespace tauview::bench {
 
@@ -121,6 +122,7 @@ Prepared prepare(const InteractiveConfig& c, const InteractiveVolume& iv) {
   p.volume = std::move(pv);
   p.params.step = c.step;
   p.params.threshold = iv.threshold;
+  p.params.shade = c.shading.on;
   return p;
 }
 
@@ -137,6 +139,7 @@ ViewState make_view(const InteractiveConfig& c, const Prepared& p, std::shared_p
   // As the viewer sends it (ViewerController::make_view): the scene's method, no nominal count.
   v.options.method = p.params.method;
   v.options.nominal = false;
+  v.options.shading = c.shading;
   v.view_w = c.size[0], v.view_h = c.size[1];
   v.tag = tag;
   return v;
@@ -302,6 +305,7 @@ void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<D
       full.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
     }
     out.full_ms = percentile(full, 50);
+    out.final_frame = final_frame->frame;
     out.final_identical = final_frame->frame->width == ref.width && final_frame->frame->height == ref.height &&
                           std::memcmp(final_frame->frame->rgba.data(), ref.rgba.data(), ref.rgba.size() * sizeof(float)) == 0;
   }
@@ -356,6 +360,7 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
     auto result = [&](const char* scenario) {
       InteractiveResult r;
       r.scenario = scenario, r.volume = iv.name, r.tf = p.tf_desc, r.layout = layout_name(p.layout), r.size = c.size;
+      r.shading = c.shading;
       return r;
     };
     {  // orbit: 180 degrees in 2 s, events at 120 Hz, then release
@@ -380,15 +385,18 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
     }
     {  // tf-drag: a control point dragged for 2 s; each event rebuilds the tables
       std::vector<ViewState> views;
+      std::vector<double> table_ms;
       begin_scenario(loop, rec, make_view(c, p, base.scene, 30, 0));
       const double begin = loop.now_ms();
       const double release = drive(loop, c.drag_s, c.event_hz, [&](int k, int n) {
         const ui::BuiltScene b = ui::build_scene(p.volume, dragged(p.tf, double(k) / n), p.params);
+        table_ms.push_back((b.bake_us + b.ess_us) / 1000);
         return make_view(c, p, b.scene, 30, 0);
       }, views);
       loop.wait_final(120);
       InteractiveResult r = result("tf-drag");
       analyse(c, renderer, rec.take(), views, begin, release, r);
+      if (!table_ms.empty()) r.table_ms_p50 = percentile(table_ms, 50), r.table_ms_p95 = percentile(table_ms, 95);
       results.push_back(r);
       logf(c, format_interactive_text({r}));
     }
@@ -455,6 +463,13 @@ Json interactive_json(const std::vector<InteractiveResult>& rs) {
     o.set("final_identical", r.final_identical ? Json::boolean(*r.final_identical) : Json());
     o.set("psnr_median", num(r.psnr_median));
     o.set("cancel_ms", num(r.cancel_ms));
+    o.set("table_ms_p50", num(r.table_ms_p50));
+    o.set("table_ms_p95", num(r.table_ms_p95));
+    // The lighting as the table1 bench's rows give it: the session's "shading" object, flat, with
+    // "on" and "segments" named "shade" and "segment_lighting".
+    const Json lighting = shading_to_json(r.shading);
+    for (const auto& [key, value] : lighting.members())
+      o.set(key == "on" ? "shade" : key == "segments" ? "segment_lighting" : key, value);
     arr.push(std::move(o));
   }
   return arr;
@@ -472,8 +487,10 @@ std::string format_interactive_text(const std::vector<InteractiveResult>& rs) {
   o << "| volume | TF | scenario | fps | frame ms p50/p95/p99 | scale min/med | latency ms p50/p95 | first refined ms | "
        "full quality ms | identical | PSNR dB | cancel ms | one full frame ms | step max |\n";
   o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // A lit row says so in its TF cell (the lighting itself is printed once, below).
+  auto tf_cell = [](const InteractiveResult& r) { return r.shading.on ? r.tf + ", lit" : r.tf; };
   for (const InteractiveResult& r : rs) {
-    o << "| " << r.volume << " (" << r.layout << ") | " << r.tf << " | " << r.scenario << " | " << f(r.fps_median)
+    o << "| " << r.volume << " (" << r.layout << ") | " << tf_cell(r) << " | " << r.scenario << " | " << f(r.fps_median)
       << " | " << f(r.frame_ms_p50) << "/" << f(r.frame_ms_p95) << "/" << f(r.frame_ms_p99) << " | "
       << f(r.scale_min, "%.2f") << "/" << f(r.scale_median, "%.2f") << " | " << f(r.latency_ms_p50) << "/"
       << f(r.latency_ms_p95) << " | " << f(r.first_refined_ms) << " | " << f(r.full_quality_ms) << " | "
@@ -485,9 +502,21 @@ std::string format_interactive_text(const std::vector<InteractiveResult>& rs) {
        "frames at a larger step: n, render / predicted |\n";
   o << "|---|---|---|---|---|---|---|---|---|\n";
   for (const InteractiveResult& r : rs)
-    o << "| " << r.volume << " | " << r.tf << " | " << r.scenario << " | " << f(r.frame_ms_p50) << " | "
+    o << "| " << r.volume << " | " << tf_cell(r) << " | " << r.scenario << " | " << f(r.frame_ms_p50) << " | "
       << f(r.render_ms_p50) << " | " << f(r.overhead_ms_p50) << " | " << f(r.convert_ms_p50) << " | "
       << f(r.misprediction_ms_p50) << " | " << r.step_frames << ", " << f(r.step_ratio_p50, "%.2f") << " |\n";
+  for (const InteractiveResult& r : rs)
+    if (r.table_ms_p50)
+      o << "tf-drag of " << r.volume << " (" << tf_cell(r) << "): each edit's table bake and ESS classification "
+        << f(r.table_ms_p50, "%.2f") << " ms median, " << f(r.table_ms_p95, "%.2f") << " ms p95\n";
+  if (!rs.empty() && rs[0].shading.on) {
+    const Shading& sh = rs[0].shading;
+    char b[160];
+    std::snprintf(b, sizeof b, "lit: ambient %g, diffuse %g, specular %g, power %g, light ", sh.ambient, sh.diffuse,
+                  sh.specular, sh.specular_power);
+    o << b << light_name(sh) << ", segments " << segment_lighting_name(sh.segments) << ", gradient opacity "
+      << gradient_opacity_name(sh) << "\n";
+  }
   for (const InteractiveResult& r : rs)
     if (r.first_view_ms)
       o << "first view of " << r.volume << " (" << r.tf << "): final image " << f(r.first_view_ms) << " ms after opening, "

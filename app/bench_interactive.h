@@ -34,6 +34,10 @@ struct InteractiveConfig {
   double target_fps = 30;
   double orbit_s = 2, orbit_deg = 180, drag_s = 2, interrupt_s = 0.5, event_hz = 120;
   double step = 0.5;             // the viewer's default sample distance
+  // Lighting (--shade and the lighting options, as render takes them): every scenario lit, as
+  // the viewer renders a lit view; the tables then carry the lit ones (the moment table and, for
+  // preint-full, the back-weighted 2D table), so each TF-drag event rebakes those too.
+  Shading shading;
   int psnr_frames = 4;           // governed frames per scenario compared with a full render
   std::optional<std::string> shared_dir;
   std::FILE* log = stderr;
@@ -43,12 +47,16 @@ struct InteractiveConfig {
 struct InteractiveResult {
   std::string scenario;  // orbit | tf-drag | interrupt
   std::string volume, tf, layout;
+  Shading shading;       // the config's (on = lit)
   std::array<int, 2> size{0, 0};
   std::optional<double> fps_median, frame_ms_p50, frame_ms_p95, frame_ms_p99;
   std::optional<double> scale_min, scale_median, latency_ms_p50, latency_ms_p95;
   std::optional<double> first_refined_ms, full_quality_ms;
   std::optional<bool> final_identical;
   std::optional<double> psnr_median, cancel_ms;
+  // tf-drag only: each event's scene rebuild (table bake + ESS classification, on the driving
+  // thread as the viewer's UI thread does it), ms.
+  std::optional<double> table_ms_p50, table_ms_p95;
   // Where the governed frames' display interval goes (medians, ms; text output only): the
   // render, the 8-bit copy, and everything outside the render as the governor saw it.
   std::optional<double> render_ms_p50, convert_ms_p50, overhead_ms_p50;
@@ -65,6 +73,7 @@ struct InteractiveResult {
   int frames = 0;       // interactive frames shown
   double step_max = 1;  // the largest sample-distance factor the governor used
   double full_ms = 0;   // one full render of the final view, by the loop's renderer, for scale
+  std::shared_ptr<const Frame> final_frame;  // the final image shown (tests compare it)
 };
 
 // Throws Error for unusable input (an explicit volume that cannot be read).

@@ -14,14 +14,15 @@ namespace tauview {
 namespace {
 
 // --scene interactive (app/bench_interactive.h) from the parsed options: --volume (with its raw
-// options, --tf and an explicit --threshold) replaces the four volumes, --size the view.
+// options, --tf and an explicit --threshold) replaces the four volumes, --size the view,
+// --shade with the lighting options lights it.
 int run_interactive(const bench::BenchConfig& b, bool threshold_given, double target_fps, bool json) {
   const Settings& s = b.settings;
-  // The interactive scene renders its volumes unlit; a --shade it ignored gave unlit figures
-  // that read as lit ones.
-  if (s.shading.on || s.shading.gradient_opacity)
-    throw Error("--scene interactive renders unlit: --shade and --gradient-opacity are not measured by it");
   bench::InteractiveConfig c;
+  // --shade and the lighting options light every scenario (the options without --shade change
+  // nothing, as for render).
+  c.shading = s.shading;
+  if (!c.shading.on) c.shading = Shading{};
   if (!s.volume.empty()) {
     bench::InteractiveVolume iv;
     iv.name = std::filesystem::path(s.volume).filename().string();

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "bench_interactive.h"
+#include "io/volume_io.h"
 #include "json.h"
 #include "test_util.h"
 
@@ -18,7 +19,9 @@ const std::vector<std::string> kKeys = {"scenario",       "volume",         "tf"
                                         "fps_median",     "frame_ms_p50",   "frame_ms_p95", "frame_ms_p99",
                                         "scale_min",      "scale_median",   "latency_ms_p50", "latency_ms_p95",
                                         "first_refined_ms", "full_quality_ms", "final_identical", "psnr_median",
-                                        "cancel_ms"};
+                                        "cancel_ms",      "table_ms_p50",   "table_ms_p95", "shade",
+                                        "ambient",        "diffuse",        "specular",     "specular_power",
+                                        "light",          "segment_lighting", "gradient_opacity"};
 
 void check_shape(const Json& arr, const std::string& volume) {
   ASSERT_TRUE(arr.is_array());
@@ -47,10 +50,16 @@ void check_shape(const Json& arr, const std::string& volume) {
     const Json* cancel = o.find("cancel_ms");
     if (i < 2) EXPECT_TRUE(cancel->is_null()) << scenarios[i];
     else EXPECT_TRUE(cancel->is_null() || cancel->as_number() >= 0);
+    // Only the TF drag rebuilds tables per event.
+    for (const char* k : {"table_ms_p50", "table_ms_p95"}) {
+      if (i == 1) EXPECT_TRUE(o.find(k)->is_number() && o.find(k)->as_number() >= 0) << k;
+      else EXPECT_TRUE(o.find(k)->is_null()) << scenarios[i] << " " << k;
+    }
+    ASSERT_TRUE(o.find("shade")->is_bool());
   }
 }
 
-TEST(BenchInteractive, JsonHasTheIssuesKeysPerScenario) {
+bench::InteractiveConfig small_config() {
   bench::InteractiveConfig c;
   c.volumes.push_back({"spheres", "builtin:nested-spheres", {}, std::nullopt, 20.0});
   c.size = {48, 40};
@@ -58,9 +67,64 @@ TEST(BenchInteractive, JsonHasTheIssuesKeysPerScenario) {
   c.psnr_frames = 2;
   c.threads = 2;
   c.log = nullptr;
-  const std::vector<bench::InteractiveResult> r = bench::run_interactive_bench(c);
-  check_shape(bench::interactive_json(r), "spheres");
+  return c;
+}
+
+TEST(BenchInteractive, JsonHasTheIssuesKeysPerScenario) {
+  const std::vector<bench::InteractiveResult> r = bench::run_interactive_bench(small_config());
+  const Json j = bench::interactive_json(r);
+  check_shape(j, "spheres");
+  for (const Json& o : j.items()) EXPECT_FALSE(o.find("shade")->as_bool());
   EXPECT_NE(bench::format_interactive_text(r).find("| spheres"), std::string::npos);
+}
+
+// The orbit's final image: the bench's, and one render of the same view (the orbit ends at
+// azimuth 180, elevation 20) lit or not.
+Frame orbit_end(bool lit, const Shading& sh) {
+  auto pv = std::make_shared<PreparedVolume>(load_volume("builtin:nested-spheres", {}));
+  const TransferFunction tf = default_tf(pv->volume());
+  const Scene scene = make_scene(pv, tf, Method::preint_full, 0.5, 20.0, std::nullopt, 256, lit);
+  OrbitParams o;
+  o.azimuth_deg = 180, o.elevation_deg = 20;
+  RenderOptions opts;
+  opts.method = Method::preint_full;
+  opts.width = 48, opts.height = 40;
+  opts.layout = Layout::redundant;
+  opts.nominal = false;
+  opts.threads = 2;
+  if (lit) opts.shading = sh;
+  Frame f;
+  Renderer(2).render(scene, orbit_camera(o, pv->volume().bounding_radius()), opts, f);
+  return f;
+}
+
+TEST(BenchInteractive, LitRowsRenderLitAndSaySo) {
+  // --shade lights every scenario: the rows carry "shade": true with the lighting's parameters,
+  // every final image equals one full lit render, and the orbit's is the lit image of its last
+  // view (an unlit one differs).
+  bench::InteractiveConfig c = small_config();
+  c.shading.on = true;
+  c.shading.ambient = 0.3, c.shading.specular = 0.4, c.shading.specular_power = 20;
+  c.layout = Layout::redundant;
+  const std::vector<bench::InteractiveResult> r = bench::run_interactive_bench(c);
+  const Json j = bench::interactive_json(r);
+  check_shape(j, "spheres");
+  for (const Json& o : j.items()) {
+    EXPECT_TRUE(o.find("shade")->as_bool());
+    EXPECT_EQ(o.find("ambient")->as_number(), 0.3);
+    EXPECT_EQ(o.find("diffuse")->as_number(), 0.7);
+    EXPECT_EQ(o.find("specular")->as_number(), 0.4);
+    EXPECT_EQ(o.find("specular_power")->as_number(), 20);
+    EXPECT_EQ(o.find("light")->as_string(), "head");
+  }
+  ASSERT_EQ(r[0].scenario, "orbit");
+  ASSERT_TRUE(r[0].final_frame);
+  const Frame lit = orbit_end(true, c.shading), unlit = orbit_end(false, c.shading);
+  ASSERT_EQ(lit.rgba.size(), r[0].final_frame->rgba.size());
+  EXPECT_EQ(r[0].final_frame->rgba, lit.rgba);
+  EXPECT_NE(lit.rgba, unlit.rgba);
+  EXPECT_NE(bench::format_interactive_text(r).find("lit: ambient 0.3, diffuse 0.7, specular 0.4, power 20"),
+            std::string::npos);
 }
 
 TEST(BenchInteractive, CommandLineWritesTheInteractiveArray) {
@@ -72,13 +136,22 @@ TEST(BenchInteractive, CommandLineWritesTheInteractiveArray) {
   check_shape(*j.find("interactive"), "builtin:nested-spheres");
 }
 
-TEST(BenchInteractive, ShadingIsRefusedNotIgnored) {
-  // The scene renders unlit: --shade must fail with one line, not print unlit figures.
-  for (const char* opt : {"--shade", "--gradient-opacity 1,2"}) {
-    const test::RunResult r = test::run_tauview(
-        std::string("bench --scene interactive --volume builtin:nested-spheres --size 48x40 --quiet ") + opt, true);
-    EXPECT_NE(r.status, 0) << opt;
-    EXPECT_NE(r.out.find("renders unlit"), std::string::npos) << opt << ": " << r.out;
+TEST(BenchInteractive, CommandLineLightsTheScenariosWithItsOptions) {
+  // --shade with the lighting options, as render takes them (65b9de7 refused --shade: the scene
+  // rendered unlit).
+  const test::RunResult r = test::run_tauview(
+      "bench --scene interactive --volume builtin:nested-spheres --size 48x40 --threads 2 --json --quiet --shade "
+      "--ambient 0.25 --light fixed:30,10 --gradient-opacity 1,2",
+      false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const Json j = Json::parse(r.out, "bench output");
+  ASSERT_TRUE(j.find("interactive"));
+  check_shape(*j.find("interactive"), "builtin:nested-spheres");
+  for (const Json& o : j.find("interactive")->items()) {
+    EXPECT_TRUE(o.find("shade")->as_bool());
+    EXPECT_EQ(o.find("ambient")->as_number(), 0.25);
+    EXPECT_EQ(o.find("light")->as_string(), "fixed:30,10");
+    EXPECT_EQ(o.find("gradient_opacity")->as_string(), "1,2");
   }
 }
 
