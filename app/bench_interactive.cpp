@@ -406,14 +406,17 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       ViewState still = make_view(c, p, base.scene, 75, 0);
       still.tag = 1;
       views.push_back(still);
+      const double set_t = loop.now_ms();
       loop.set_view(still);
-      // Wait for the first refinement image (a refinement that ends first has nothing to cancel).
-      for (int i = 0; i < 20000; ++i) {
+      // Wait for the first refinement image, or 10 ms into the refinement: a view whose full
+      // image fits one refinement chunk is one render, with no image before the final one.
+      for (int i = 0; i < 20000 && loop.now_ms() - set_t < 10; ++i) {
         const DisplayFrame f = loop.latest();
         if (f.tag == 1) break;
         std::this_thread::sleep_for(std::chrono::microseconds(250));
       }
-      const bool in_flight = loop.latest().pass != Pass::final;
+      const DisplayFrame shown = loop.latest();
+      const bool in_flight = !(shown.tag == 1 && shown.pass == Pass::final);
       const double begin = loop.now_ms();
       const double release = drive(loop, c.interrupt_s, c.event_hz, [&](int k, int n) {
         return make_view(c, p, base.scene, 75 + 10.0 * k / n, 0);
@@ -422,9 +425,13 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       const std::vector<DisplayFrame> frames = rec.take();
       InteractiveResult r = result("interrupt");
       analyse(c, renderer, frames, views, begin, release, r);
+      // The refinement's cancel travels with the first frame published after the drag began
+      // (the refinement publishes nothing once input came). A later cancel is a release
+      // cancelling a governed frame: not what this figure measures (it once reported ~17 ms,
+      // a frame's length then: issue 10 (c)).
       for (const DisplayFrame& f : frames)
-        if (f.publish_t_ms >= begin && f.cancel_ms >= 0) {
-          r.cancel_ms = f.cancel_ms;
+        if (f.publish_t_ms >= begin) {
+          if (f.cancel_ms >= 0 && f.cancelled > 0) r.cancel_ms = f.cancel_ms;
           break;
         }
       if (!in_flight) logf(c, iv.name + ": the refinement ended before the drag: no cancel to measure");

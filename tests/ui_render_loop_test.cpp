@@ -587,6 +587,9 @@ TEST(RenderLoop, AReleaseCancelsTheGovernedFrameInFlightAndAMoveDoesNot) {
   loop.interact(InputPhase::move, moved);
   EXPECT_FALSE(fake.blocked_and_cancelled()) << "a move cancelled the governed frame in flight";
   EXPECT_TRUE(fake.wait_blocked(true));
+  // The cancel's latency runs from the release that cancels the frame, not from the move before
+  // it (the interaction bench once reported a frame's length, ~17 ms, as a cancel: issue 10 (c)).
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   loop.interact(InputPhase::end, moved);
   ASSERT_TRUE(fake.wait_blocked(false));
   EXPECT_TRUE(fake.saw_cancel) << "the release did not cancel the governed frame in flight";
@@ -596,6 +599,8 @@ TEST(RenderLoop, AReleaseCancelsTheGovernedFrameInFlightAndAMoveDoesNot) {
   ASSERT_FALSE(frames.empty());
   for (const DisplayFrame& f : frames) EXPECT_NE(f.pass, Pass::interactive) << "the cancelled frame was shown";
   EXPECT_EQ(frames.front().cancelled, 1u);
+  EXPECT_GE(frames.front().cancel_ms, 0);
+  EXPECT_LT(frames.front().cancel_ms, 100);
   EXPECT_EQ(frames.back().pass, Pass::final);
   EXPECT_EQ(frames.back().tag, 2u);
   EXPECT_EQ(frames.back().frame->width, 120);

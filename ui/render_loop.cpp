@@ -83,7 +83,9 @@ void RenderLoop::set_view(ViewState v) {
     ++view_version_;
     refine_gen_.fetch_add(1);  // under the lock: the loop reads it with the version it matches
     release_gen_.fetch_add(1);
-    if (last_bump_ms_ < 0) last_bump_ms_ = now_ms();
+    const double now = now_ms();
+    if (last_bump_ms_ < 0) last_bump_ms_ = now;
+    if (release_bump_ms_ < 0) release_bump_ms_ = now;
   }
   wake_.notify_all();
 }
@@ -98,7 +100,9 @@ void RenderLoop::interact(InputPhase phase, ViewState v, double t_ms) {
     interacting_ = phase != InputPhase::end;
     refine_gen_.fetch_add(1);
     if (phase == InputPhase::end) release_gen_.fetch_add(1);
-    if (last_bump_ms_ < 0) last_bump_ms_ = now_ms();
+    const double now = now_ms();
+    if (last_bump_ms_ < 0) last_bump_ms_ = now;
+    if (phase == InputPhase::end && release_bump_ms_ < 0) release_bump_ms_ = now;
   }
   wake_.notify_all();
 }
@@ -151,11 +155,12 @@ void RenderLoop::publish(DisplayFrame f, bool final_for_view, uint64_t version) 
   done_.notify_all();
 }
 
-void RenderLoop::count_cancel() {
+void RenderLoop::count_cancel(bool by_release) {
   cancelled_.fetch_add(1);
   std::lock_guard<std::mutex> lock(mutex_);
   ++cancelled_since_publish_;
-  cancel_ms_ = last_bump_ms_ >= 0 ? now_ms() - last_bump_ms_ : -1;
+  const double from = by_release ? release_bump_ms_ : last_bump_ms_;
+  cancel_ms_ = from >= 0 ? now_ms() - from : -1;
 }
 
 // [SECTION] The loop's thread
@@ -328,7 +333,9 @@ void RenderLoop::run() {
       version = view_version_;
       gen = refine_gen_.load();
       release_gen = release_gen_.load();
-      last_bump_ms_ = -1;  // the next input's time: what a cancel of this render waits from
+      // The next input's time and the next release's: what a cancel of this render waits from
+      // (a governed frame is cancelled by a release, not by the moves before it).
+      last_bump_ms_ = release_bump_ms_ = -1;
       interacting = interacting_;
       input_t = last_input_ms_;
     }
@@ -384,7 +391,7 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
     out.render_ms = ms_since(t);
     if (out.stats.cancelled) {
       busy_since = -1;
-      return loop.count_cancel();
+      return loop.count_cancel(true);
     }
     governor.report(double(w) * h, choice.step_factor, out.render_ms);
     governor_taught = true;

@@ -140,7 +140,9 @@ class RenderLoop {
   struct Worker;  // the loop thread's state (render_loop.cpp)
   void run();
   void publish(DisplayFrame f, bool final_for_view, uint64_t version);
-  void count_cancel();
+  // A render stopped by its token: by_release, a governed frame (a release or set_view stops
+  // it), else a refinement (any input does).
+  void count_cancel(bool by_release = false);
 
   std::function<void()> on_publish_;
   RenderFn render_fn_;
@@ -161,6 +163,7 @@ class RenderLoop {
   bool has_view_ = false, interacting_ = false, stop_ = false;
   double last_input_ms_ = -1;       // time of the newest input
   double last_bump_ms_ = -1;        // the first input since the loop took its view (cancel latency)
+  double release_bump_ms_ = -1;     // ... the first release or set_view (a governed frame's cancel)
   double cancel_ms_ = -1;           // the latest cancel's latency, for the next frame
   GovernorSettings governor_settings_;
   bool governor_dirty_ = false;
