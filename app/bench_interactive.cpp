@@ -425,15 +425,18 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       const std::vector<DisplayFrame> frames = rec.take();
       InteractiveResult r = result("interrupt");
       analyse(c, renderer, frames, views, begin, release, r);
-      // The refinement's cancel travels with the first frame published after the drag began
-      // (the refinement publishes nothing once input came). A later cancel is a release
-      // cancelling a governed frame: not what this figure measures (it once reported ~17 ms,
-      // a frame's length then: issue 10 (c)).
-      for (const DisplayFrame& f : frames)
-        if (f.publish_t_ms >= begin) {
-          if (f.cancel_ms >= 0 && f.cancelled > 0) r.cancel_ms = f.cancel_ms;
+      // The refinement's cancel travels with the next frame published, at the latest the drag's
+      // first governed frame (a refinement image being composed when the input came may be
+      // published before it). A later cancel is a release cancelling a governed frame: not what
+      // this figure measures (it once reported ~17 ms, a frame's length then: issue 10 (c)).
+      for (const DisplayFrame& f : frames) {
+        if (f.publish_t_ms < begin) continue;
+        if (f.cancel_ms >= 0 && f.cancelled > 0) {
+          r.cancel_ms = f.cancel_ms;
           break;
         }
+        if (f.pass == Pass::interactive) break;
+      }
       if (!in_flight) logf(c, iv.name + ": the refinement ended before the drag: no cancel to measure");
       results.push_back(r);
       logf(c, format_interactive_text({r}));
