@@ -5,6 +5,7 @@
 // Threaded (label threads: runs under TSan). Speed is not asserted.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -354,11 +355,22 @@ TEST(RefineImage, ComposingAndConvertingOverAPoolGiveTheSameBits) {
       img.add(c, compact);
     }
     ASSERT_EQ(img.complete_stride(), stride);
-    Frame one, split;
+    Frame one, split, live, dropped;
     img.compose(one);
     img.compose(split, &pool);
     ASSERT_EQ(one.rgba.size(), split.rgba.size());
     EXPECT_EQ(std::memcmp(one.rgba.data(), split.rgba.data(), one.rgba.size() * sizeof(float)), 0) << stride;
+    // A token not cancelled changes nothing; a cancelled one skips every piece of rows (the
+    // frame keeps what it held: the caller drops it).
+    std::atomic<uint64_t> gen{5};
+    const CancelToken token{&gen, 5};
+    img.compose(live, &pool, &token);
+    EXPECT_EQ(std::memcmp(one.rgba.data(), live.rgba.data(), one.rgba.size() * sizeof(float)), 0) << stride;
+    dropped.resize(w, h);
+    std::fill(dropped.rgba.begin(), dropped.rgba.end(), -7.0f);
+    gen = 6;
+    img.compose(dropped, &pool, &token);
+    EXPECT_TRUE(std::all_of(dropped.rgba.begin(), dropped.rgba.end(), [](float v) { return v == -7.0f; })) << stride;
   }
   Frame8 a, b;
   to_rgba8(full, a);

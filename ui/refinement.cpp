@@ -121,7 +121,7 @@ int RefineImage::complete_stride() const {
   return best;
 }
 
-void RefineImage::compose(Frame& out, ThreadPool* pool) const {
+void RefineImage::compose(Frame& out, ThreadPool* pool, const CancelToken* cancel) const {
   const int g = complete_stride();
   TAUVIEW_CHECK(g > 0);
   out.reshape(w_, h_);
@@ -129,6 +129,7 @@ void RefineImage::compose(Frame& out, ThreadPool* pool) const {
   const size_t row_floats = size_t(w_) * 4;
   if (g == 1) {
     for_row_pieces(h_, pool, [&](int y0, int y1) {
+      if (cancel && cancel->cancelled()) return;
       std::memcpy(out.rgba.data() + size_t(y0) * row_floats, img + size_t(y0) * row_floats,
                   size_t(y1 - y0) * row_floats * sizeof(float));
     });
@@ -146,6 +147,7 @@ void RefineImage::compose(Frame& out, ThreadPool* pool) const {
     fx[size_t(x)] = x1[size_t(x)] > x0[size_t(x)] ? float(x - x0[size_t(x)]) / float(g) : 0.0f;
   }
   for_row_pieces(h_, pool, [&](int ya, int yb) {
+    if (cancel && cancel->cancelled()) return;
     for (int y = ya; y < yb; ++y) {
       const int y0 = (y / g) * g, y1 = std::min(y0 + g, last_y);
       const float fy = y1 > y0 ? float(y - y0) / float(g) : 0.0f;

@@ -73,8 +73,10 @@ class RefineImage {
   double exact_fraction() const { return w_ && h_ ? double(exact_) / (double(w_) * h_) : 0; }
   size_t exact_pixels() const { return exact_; }
   // The image to show (w x h): cast pixels as rendered, the rest interpolated. Needs
-  // complete_stride() > 0. With a pool, rows in parallel (the same bits).
-  void compose(Frame& out, ThreadPool* pool = nullptr) const;
+  // complete_stride() > 0. With a pool, rows in parallel (the same bits). With a cancel token,
+  // pieces of rows not started when it is cancelled are skipped (the image is then unfinished:
+  // the caller drops it), so input during a compose waits for a piece, not the whole image.
+  void compose(Frame& out, ThreadPool* pool = nullptr, const CancelToken* cancel = nullptr) const;
   // Per image row, the work of casting it (in pixels): from the finest complete grid, a pixel
   // counts 1 where the nearest grid ray in its row saw something (alpha > 0), else
   // kEmptyRayWork. Needs complete_stride() > 0.

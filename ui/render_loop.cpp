@@ -538,7 +538,10 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
       // left would only delay the cancel.
       if (cancel.cancelled()) return loop.count_cancel();
       std::shared_ptr<Frame> shown = pool.acquire(fw, fh);
-      image.compose(*shown, &cpu);
+      image.compose(*shown, &cpu, &cancel);
+      // Input during the compose: the image (unfinished) is dropped, not converted and shown
+      // (under load composing took 3-6 ms, which a cancel waited for: issue 10 (c)).
+      if (cancel.cancelled()) return loop.count_cancel();
       DisplayFrame f = out;
       f.pass = Pass::refine;
       f.frame = std::move(shown);
