@@ -502,7 +502,7 @@ inline void for_each_packet(const KernelContext& c, const KernelTables& kt, cons
 template <Method Mth, Store S>
 void run_tile(const KernelContext& c, const KernelTables& kt, const Tile& tile, float* out, TileStats& stats) {
   const Consts k = make_consts(c);
-  const F step = fset(c.step), ert = fset(c.ert), thr = fset(c.threshold);
+  const F step = fset(c.step), ert = fset(c.ert), thr = fset(kt.threshold);
   const F zero = fset(0.0f);
   const I size2 = iset(kt.size - 2), vsize = iset(kt.size), ione = iset(1);
   // Only the redundant layouts (8x or 16x the plain bytes) gained from it when measured; for

@@ -281,7 +281,7 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
   const LightV L = make_light_v(c.light);
   const bool constant = c.opts.shading.segments == SegmentLighting::constant;
   const bool go = c.light.go;
-  const F step = fset(c.step), ert = fset(c.ert), thr = fset(c.threshold);
+  const F step = fset(c.step), ert = fset(c.ert), thr = fset(kt.threshold);
   const F half = fset(0.5f);
   const I size2 = iset(kt.size - 2), vsize = iset(kt.size), ione = iset(1);
   for_each_packet(c, kt, tile, out, stats, [&](const PacketSetup& ps, const PacketRays& ray, uint64_t& samples) {

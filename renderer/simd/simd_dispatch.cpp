@@ -1,4 +1,5 @@
 // SIMD kernels by ISA, and the baseline-ISA helpers they share (see simd_internal.h).
+#include <algorithm>
 #include <limits>
 
 #include "simd_internal.h"
@@ -19,6 +20,13 @@ KernelTables kernel_tables(const KernelContext& c) {
   k.full_back = t.full_back.empty() ? nullptr : &t.full_back[0].r;
   k.full_lit = t.full_lit.empty() ? nullptr : &t.full_lit[0].r;
   k.empty = c.ess && !c.ess->empty.empty() ? c.ess->empty.data() : nullptr;
+  k.threshold = c.threshold;
+  if (c.threshold >= 0 && t.cell_prefix.size() == size_t(t.size) + 1) {
+    // The first cell i with cell_prefix[i + 1] > 0 (none: every segment is empty).
+    const auto first = std::upper_bound(t.cell_prefix.begin() + 1, t.cell_prefix.end(), 0u);
+    const float lo = first == t.cell_prefix.end() ? float(t.size) : float(first - t.cell_prefix.begin() - 1);
+    k.threshold = std::max(k.threshold, lo);
+  }
   return k;
 }
 

@@ -23,6 +23,12 @@ struct KernelTables {
   const float* full_lit = nullptr;   // full and full_back interleaved (BakedTables::full_lit)
   int size = 0;
   const uint8_t* empty = nullptr;  // ESS map (c.ess->empty), null when ESS is off
+  // The threshold rule's table coordinate (c.threshold, -1 when off), raised to the first table
+  // cell on which any table is non-zero: a segment whose values lie below it reads only empty
+  // cells, whose entries are exactly 0 (BakedTables::cell_prefix, the guarantee the ESS map
+  // rests on), so skipping it changes no pixel. table1.json: opacity 0 from the threshold 32 to
+  // 52, a third of the segments the rule classified.
+  float threshold = -1;
 };
 KernelTables kernel_tables(const KernelContext& c);
 
