@@ -383,12 +383,17 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       results.push_back(r);
       logf(c, format_interactive_text({r}));
     }
-    {  // tf-drag: a control point dragged for 2 s; each event rebuilds the tables
+    {  // tf-drag: a control point dragged for 2 s; each edit (60 Hz) rebuilds the tables
       std::vector<ViewState> views;
       std::vector<double> table_ms;
       begin_scenario(loop, rec, make_view(c, p, base.scene, 30, 0));
       const double begin = loop.now_ms();
-      const double release = drive(loop, c.drag_s, c.event_hz, [&](int k, int n) {
+      // As the viewer: its UI thread takes the editor's newest TF and rebuilds the scene once
+      // per UI frame, at most 60 a second (viewer_app.cpp), so the pointer's 120 Hz moves reach
+      // the loop as 60 Hz edits (rebuilding per move would do twice the viewer's table work, on
+      // the two cores the frames render on).
+      const double edit_hz = std::min(c.event_hz, 60.0);
+      const double release = drive(loop, c.drag_s, edit_hz, [&](int k, int n) {
         const ui::BuiltScene b = ui::build_scene(p.volume, dragged(p.tf, double(k) / n), p.params);
         table_ms.push_back((b.bake_us + b.ess_us) / 1000);
         return make_view(c, p, b.scene, 30, 0);

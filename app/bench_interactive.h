@@ -1,7 +1,8 @@
 // `tauview bench --scene interactive`: the viewer's own render loop (ui/render_loop.h:
 // governor, refinement, render thread) driven without a window over scripted interactions, as
 // the viewer drives it: a 2 s orbit of 180 degrees with input at 120 Hz then release, a 2 s TF
-// control-point drag (each event rebuilds the scene's tables, as the editor does), and a drag
+// control-point drag (each edit rebuilds the scene's tables, at the viewer's UI rate of 60 Hz,
+// as the editor does), and a drag
 // that interrupts a refinement. Measured, never asserted (docs/viewer.md has the table).
 #pragma once
 
