@@ -297,36 +297,81 @@ size_t PreparedVolume::redundant_bytes() const {
   return size_t(d[0] - 1) * (d[1] - 1) * (d[2] - 1) * 8 * (volume_.is16 ? 2 : 1);
 }
 
+namespace {
+
+// Level `l` of the pyramid from the level below it (`fine`, gx x gy x gz): a group is empty when
+// every cell it holds is (the groups on an odd edge hold one cell there). Row by row, so that the
+// fine rows are read in order.
+EmptySpaceMap::Level coarsen(const uint8_t* fine, int cell, int gx, int gy, int gz) {
+  EmptySpaceMap::Level l;
+  l.cell = cell * 2, l.gx = (gx + 1) / 2, l.gy = (gy + 1) / 2, l.gz = (gz + 1) / 2;
+  l.empty.assign(size_t(l.gx) * l.gy * l.gz, 1);
+  const int pairs = gx / 2;
+  for (int cz = 0; cz < l.gz; ++cz)
+    for (int cy = 0; cy < l.gy; ++cy) {
+      uint8_t* out = l.empty.data() + (size_t(cz) * l.gy + cy) * l.gx;
+      for (int z = 2 * cz; z < std::min(2 * cz + 2, gz); ++z)
+        for (int y = 2 * cy; y < std::min(2 * cy + 2, gy); ++y) {
+          const uint8_t* row = fine + (size_t(z) * gy + y) * gx;
+          // The maps hold 0 or 1: & is the logical and, without branches.
+          for (int x = 0; x < pairs; ++x) out[x] &= uint8_t(row[2 * x] & row[2 * x + 1]);
+          if (gx & 1) out[pairs] &= row[gx - 1];
+        }
+    }
+  l.nonempty = size_t(std::count(l.empty.begin(), l.empty.end(), uint8_t(0)));
+  return l;
+}
+
+// Marks cell i empty when no non-zero table cell lies between the first one its min can read
+// and the last one its max can; returns the count. A function of its own, on restrict pointers:
+// inlined into its caller the loop ran out of registers and reloaded a pointer per cell.
+size_t mark_empty(const uint16_t* __restrict mn, const uint16_t* __restrict mx, size_t n,
+                  const uint32_t* __restrict lo_prefix, const uint32_t* __restrict hi_prefix,
+                  uint8_t* __restrict empty) {
+  size_t count = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t e = hi_prefix[mx[i]] == lo_prefix[mn[i]];
+    empty[i] = e;
+    count += e;
+  }
+  return count;
+}
+
+}  // namespace
+
 EmptySpaceMap classify_macrocells(const PreparedVolume& v, const BakedTables& t) {
   const MacrocellGrid& g = v.macrocells();
   EmptySpaceMap m;
   m.cell = g.cell, m.gx = g.gx, m.gy = g.gy, m.gz = g.gz;
-  m.empty.resize(g.min.size());
+  const size_t n = g.min.size();
+  m.empty.resize(n);
+  // A cell's answer depends on its min only through the first table cell it can read and on its
+  // max only through the last, so both are computed once per stored value (the values present:
+  // up to 256 for 8-bit data) instead of once per macrocell; the same float expressions as
+  // before give the same cells.
+  uint16_t vmax = 0;
+  for (size_t i = 0; i < n; ++i) vmax = std::max({vmax, g.min[i], g.max[i]});
+  const size_t values = size_t(vmax) + 1;
+  std::vector<uint32_t> lo_prefix(values), hi_prefix(values);
   const float top = float(t.size - 1);
-  for (size_t i = 0; i < g.min.size(); ++i) {
+  // A lookup at u reads cell min(floor(u), size - 2) (both endpoints of it): range_is_empty().
+  auto cell_of = [&](float u) { return size_t(std::clamp(int(std::floor(u)), 0, t.size - 2)); };
+  for (size_t q = 0; q < values; ++q) {
     // The same float map as the kernel's, widened by half a table entry on each side so that
     // rounding in the interpolated sample position can never reach an unclassified cell.
-    float lo = std::clamp(float(g.min[i]) * t.coord_scale + t.coord_offset, 0.0f, top) - 0.5f;
-    float hi = std::clamp(float(g.max[i]) * t.coord_scale + t.coord_offset, 0.0f, top) + 0.5f;
-    bool e = t.range_is_empty(lo, hi);
-    m.empty[i] = e;
-    m.empty_count += e;
+    const float u = std::clamp(float(q) * t.coord_scale + t.coord_offset, 0.0f, top);
+    lo_prefix[q] = t.cell_prefix[cell_of(u - 0.5f)];
+    hi_prefix[q] = t.cell_prefix[cell_of(u + 0.5f) + 1];
   }
+  m.empty_count = mark_empty(g.min.data(), g.max.data(), n, lo_prefix.data(), hi_prefix.data(), m.empty.data());
   // Halve the grid until one group is left.
   int cell = m.cell, gx = m.gx, gy = m.gy, gz = m.gz;
   const uint8_t* fine = m.empty.data();
   while (gx > 1 || gy > 1 || gz > 1) {
-    EmptySpaceMap::Level l;
-    l.cell = cell * 2, l.gx = (gx + 1) / 2, l.gy = (gy + 1) / 2, l.gz = (gz + 1) / 2;
-    l.empty.assign(size_t(l.gx) * l.gy * l.gz, 1);
-    for (int z = 0; z < gz; ++z)
-      for (int y = 0; y < gy; ++y)
-        for (int x = 0; x < gx; ++x)
-          if (!fine[(size_t(z) * gy + y) * gx + x]) l.empty[(size_t(z / 2) * l.gy + y / 2) * l.gx + x / 2] = 0;
-    l.nonempty = size_t(std::count(l.empty.begin(), l.empty.end(), uint8_t(0)));
+    m.coarse.push_back(coarsen(fine, cell, gx, gy, gz));
+    const EmptySpaceMap::Level& l = m.coarse.back();
     cell = l.cell, gx = l.gx, gy = l.gy, gz = l.gz;
-    m.coarse.push_back(std::move(l));
-    fine = m.coarse.back().empty.data();
+    fine = l.empty.data();
   }
   return m;
 }
