@@ -222,7 +222,7 @@ Frame full_render(Renderer& r, const ViewState& v) {
   RenderOptions o = v.options;
   o.width = v.view_w, o.height = v.view_h;
   Frame f;
-  r.render(*v.scene, v.camera, o, f);
+  r.render(*scene_at_factor(v, 1), v.camera, o, f);  // the view's own step (a drag's edit may not be)
   return f;
 }
 
@@ -299,9 +299,10 @@ void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<D
     RenderOptions o = v.options;
     o.width = v.view_w, o.height = v.view_h;
     std::vector<double> full;
+    const std::shared_ptr<const Scene> own = scene_at_factor(v, 1);
     for (int rep = 0; rep < 3; ++rep) {
       const auto t = std::chrono::steady_clock::now();
-      renderer.render(*v.scene, v.camera, o, ref);
+      renderer.render(*own, v.camera, o, ref);
       full.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
     }
     out.full_ms = percentile(full, 50);
@@ -394,9 +395,12 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       // the two cores the frames render on).
       const double edit_hz = std::min(c.event_hz, 60.0);
       const double release = drive(loop, c.drag_s, edit_hz, [&](int k, int n) {
-        const ui::BuiltScene b = ui::build_scene(p.volume, dragged(p.tf, double(k) / n), p.params);
+        // At the governed frames' step, as the viewer bakes an edit while the point is held.
+        const ui::BuiltScene b = ui::build_scene(p.volume, dragged(p.tf, double(k) / n), p.params, loop.step_factor_hint());
         table_ms.push_back((b.bake_us + b.ess_us) / 1000);
-        return make_view(c, p, b.scene, 30, 0);
+        ViewState v = make_view(c, p, b.scene, 30, 0);
+        v.scene_factor = b.step_factor, v.base_step = b.base_step;
+        return v;
       }, views);
       loop.wait_final(120);
       InteractiveResult r = result("tf-drag");

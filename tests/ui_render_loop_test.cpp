@@ -618,3 +618,89 @@ TEST(RenderLoop, AReleaseCancelsTheGovernedFrameInFlightAndAMoveDoesNot) {
   EXPECT_EQ(frames.back().frame->width, 120);
   EXPECT_EQ(frames.back().frame->rgba[2], 0.75f);
 }
+
+namespace {
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+// Every table of two bakes, to the bit.
+void expect_same_tables(const BakedTables& a, const BakedTables& b, const char* what) {
+  EXPECT_EQ(a.step, b.step) << what;
+  EXPECT_TRUE(same_bits(a.summed, b.summed)) << what;
+  EXPECT_TRUE(same_bits(a.point, b.point)) << what;
+  EXPECT_TRUE(same_bits(a.color_tau, b.color_tau)) << what;
+  EXPECT_TRUE(same_bits(a.full, b.full)) << what;
+  EXPECT_TRUE(same_bits(a.full_back, b.full_back)) << what;
+  EXPECT_TRUE(same_bits(a.full_lit, b.full_lit)) << what;
+  EXPECT_TRUE(same_bits(a.moment, b.moment)) << what;
+  EXPECT_TRUE(same_bits(a.cell_prefix, b.cell_prefix)) << what;
+}
+
+ViewState view_at(const BuiltScene& b, int w, int h, double azimuth, Method m) {
+  ViewState v = view_of(b, w, h, azimuth, m);
+  v.scene_factor = b.step_factor, v.base_step = b.base_step;
+  return v;
+}
+
+}  // namespace
+
+TEST(SceneAtFactor, AnEditBakedAtTheGovernedStepGivesTheViewsOwnTablesToTheBit) {
+  // Lit preint-full: every table a TF edit bakes (the 2D table and its lit companion too).
+  SceneParams p;
+  p.method = Method::preint_full;
+  p.threshold = 20.0;
+  p.step = 0.7;
+  p.shade = true;
+  const auto vol = test::spheres();
+  const TransferFunction tf = default_tf(vol->volume());
+  const BuiltScene own = build_scene(vol, tf, p);
+  const BuiltScene coarse = build_scene(vol, tf, p, 1.75);
+  EXPECT_EQ(coarse.step_factor, 1.75);
+  EXPECT_EQ(coarse.base_step, 0.7);
+  EXPECT_EQ(coarse.scene->tables->step, float(0.7 * 1.75));
+  const ViewState vo = view_at(own, 64, 48, 10, p.method), vc = view_at(coarse, 64, 48, 10, p.method);
+  // The governed frames at the edit's factor render its scene as it is: no bake.
+  EXPECT_EQ(scene_at_factor(vc, 1.75), coarse.scene);
+  EXPECT_EQ(scene_at_factor(vo, 1), own.scene);
+  // The final image's scene: the view's own step, the same tables as an edit baked there, and
+  // the edit's ESS map (the same map as the own step's).
+  const auto back = scene_at_factor(vc, 1);
+  expect_same_tables(*back->tables, *own.scene->tables, "factor 1.75 -> 1");
+  EXPECT_EQ(back->ess, coarse.scene->ess);
+  EXPECT_TRUE(back->ess->empty == own.scene->ess->empty);
+  EXPECT_EQ(back->bake.step, 0.7);
+  // Another factor from either: as the loop re-bakes at a new governed step.
+  expect_same_tables(*scene_at_factor(vc, 2.5)->tables, *build_scene(vol, tf, p, 2.5).scene->tables, "1.75 -> 2.5");
+  expect_same_tables(*scene_at_factor(vo, 1.75)->tables, *coarse.scene->tables, "1 -> 1.75");
+}
+
+TEST(RenderLoop, AViewBakedAtALargerStepEndsOnTheFullRenderOfItsOwnStep) {
+  SceneParams p;
+  p.method = Method::preint;
+  p.threshold = 20.0;
+  const auto vol = test::spheres();
+  const TransferFunction tf = default_tf(vol->volume());
+  const BuiltScene own = build_scene(vol, tf, p), coarse = build_scene(vol, tf, p, 2);
+  Recorder rec;
+  RenderLoop loop([&] { rec.on_publish(); });
+  rec.loop = &loop;
+  EXPECT_EQ(loop.step_factor_hint(), 1);
+  ViewState v;
+  for (int i = 0; i <= 6; ++i) {
+    v = view_at(coarse, 120, 90, 4.0 * i, p.method);
+    loop.interact(i == 0 ? InputPhase::start : InputPhase::move, v, loop.now_ms());
+    std::this_thread::sleep_for(std::chrono::milliseconds(8));
+  }
+  loop.interact(InputPhase::end, v);
+  ASSERT_TRUE(loop.wait_final(60));
+  const std::vector<DisplayFrame> frames = rec.take();
+  ASSERT_FALSE(frames.empty());
+  ASSERT_EQ(frames.back().pass, Pass::final);
+  EXPECT_EQ(frames.back().step, own.scene->tables->step);
+  EXPECT_EQ(loop.step_factor_hint(), 1) << "no interaction runs";
+  const Frame ref = reference_of(view_of(own, 120, 90, 24, p.method));
+  EXPECT_EQ(exact_pixels(*frames.back().frame, ref), size_t(ref.width) * ref.height);
+}

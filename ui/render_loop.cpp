@@ -43,7 +43,8 @@ bool same_image(const ViewState& a, const ViewState& b) {
   full_size(a, aw, ah);
   full_size(b, bw, bh);
   const RenderOptions &x = a.options, &y = b.options;
-  return a.scene == b.scene && same_camera(a.camera, b.camera) && aw == bw && ah == bh && x.method == y.method &&
+  return a.scene == b.scene && a.scene_factor == b.scene_factor && a.base_step == b.base_step &&
+         same_camera(a.camera, b.camera) && aw == bw && ah == bh && x.method == y.method &&
          x.ert == y.ert && x.ess == y.ess && x.threshold_skip == y.threshold_skip && x.threads == y.threads &&
          x.isa == y.isa && x.layout == y.layout && x.reference_step == y.reference_step &&
          // the lighting is an option, not part of the scene (a slider changes only it)
@@ -55,6 +56,16 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 
 }  // namespace
+
+std::shared_ptr<const Scene> scene_at_factor(const ViewState& v, double factor) {
+  factor = std::max(factor, 1.0);
+  if (!v.scene || factor == v.scene_factor) return v.scene;
+  // The tables of a longer segment (pre-integration folds d into them: the opacity correction).
+  BakeParams p = v.scene->bake;
+  const double base = v.scene_factor == 1 ? p.step : v.base_step;
+  p.step = factor == 1 ? base : base * factor;
+  return std::make_shared<Scene>(bake_scene(v.scene->volume, v.scene->tf, p, v.scene->ess));
+}
 
 // [SECTION] Public calls
 
@@ -253,17 +264,14 @@ struct RenderLoop::Worker {
     return renderer->render(s, c, o, out, cancel);
   }
 
-  std::shared_ptr<const Scene> scene_at(const std::shared_ptr<const Scene>& s, double factor) {
-    if (factor <= 1) return s;
-    if (coarse && coarse_source == s && coarse_factor == factor) return coarse;
-    // The tables of a longer segment (pre-integration folds d into them: the opacity
-    // correction), with the same ESS map (it depends only on which values are visible) and,
-    // for a shaded scene, the same lighting tables (render() needs them).
-    BakeParams p = s->bake;
-    p.step *= factor;
-    auto c = std::make_shared<Scene>(bake_scene(s->volume, s->tf, p, s->ess));
-    coarse_source = s, coarse = std::move(c), coarse_factor = factor;
-    return coarse;
+  // scene_at_factor, cached: the governed frames of one view at one factor bake once.
+  std::shared_ptr<const Scene> scene_at(const ViewState& v, double factor) {
+    factor = std::max(factor, 1.0);
+    if (factor == v.scene_factor) return v.scene;
+    if (coarse && coarse_source == v.scene && coarse_factor == factor) return coarse;
+    auto c = scene_at_factor(v, factor);
+    coarse_source = v.scene, coarse = c, coarse_factor = factor;
+    return c;
   }
 
   void interactive(const ViewState& v, uint64_t version, double input_t, uint64_t release_gen);
@@ -347,6 +355,7 @@ void RenderLoop::run() {
         w.governor.end_interaction();
         w.governor_interacting = false;
       }
+      step_factor_hint_.store(1, std::memory_order_relaxed);
       w.busy_since = -1;  // a refinement is no part of a display interval of governed frames
       w.refine(v, version, gen, input_t);
     }
@@ -375,7 +384,8 @@ void RenderLoop::Worker::interactive(const ViewState& v, uint64_t version, doubl
   if (governor.model().ready()) out.predicted_ms = governor.model().predict(frame_work(double(w) * h, choice.step_factor));
   try {
     if (!v.scene) throw Error("no scene to render");
-    const std::shared_ptr<const Scene> scene = scene_at(v.scene, choice.step_factor);
+    loop.step_factor_hint_.store(std::max(choice.step_factor, 1.0), std::memory_order_relaxed);
+    const std::shared_ptr<const Scene> scene = scene_at(v, choice.step_factor);
     RenderOptions o = v.options;
     o.width = w, o.height = h;
     o.lattice_stride = 1, o.lattice_x = o.lattice_y = 0;
@@ -418,7 +428,7 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
   // The governed frame on screen is already the full-quality image of this view: it is final.
   if (interactive_full && interactive_frame && same_image(v, interactive_view)) {
     out.frame = interactive_frame;
-    out.step = v.scene->tables->step;
+    out.step = scene_at(v, 1)->tables->step;
     out.stats.isa = Isa::scalar;
     send(std::move(out), true, version);
     shown_interactive = false, shown_scale = 1;
@@ -426,7 +436,8 @@ void RenderLoop::Worker::refine(const ViewState& v, uint64_t version, uint64_t g
   }
   try {
     if (!v.scene) throw Error("no scene to render");
-    const Scene& scene = *v.scene;
+    const std::shared_ptr<const Scene> own = scene_at(v, 1);  // the view's own step
+    const Scene& scene = *own;
     out.step = scene.tables->step;
     // Chunks leave room in the 50 ms for composing the shown image; one render of the whole
     // image needs none, and takes the 50 ms. Whether it fits: the governed frames' model (at

@@ -56,6 +56,11 @@ inline constexpr double kRefineChunkMs = 50;
 // view_w x view_h times `resolution` (at least 8 x 8).
 struct ViewState {
   std::shared_ptr<const Scene> scene;
+  // `scene`'s sample distance in multiples of the view's, base_step (a TF edit during a drag is
+  // baked at the step the governed frames render: RenderLoop::step_factor_hint()). The loop
+  // bakes the view's own step from it for full-quality images (scene_at_factor).
+  double scene_factor = 1;
+  double base_step = 0;  // the view's sample distance when scene_factor != 1
   Camera camera;
   RenderOptions options;
   int view_w = 0, view_h = 0;  // the view in framebuffer pixels
@@ -99,6 +104,12 @@ struct DisplayFrame {
 using RenderFn = std::function<RenderStats(const Scene&, const Camera&, const RenderOptions&, Frame&,
                                            const CancelToken*)>;
 
+// The view's scene at `factor` x its sample distance: `v.scene` itself when it was baked there,
+// else its tables baked again at that step with the same ESS map (it depends only on which values
+// are visible) and, for a shaded scene, the same lighting. The step is base x factor, the product
+// a bake at that factor from the view's own step computes, so the tables are the same bits.
+std::shared_ptr<const Scene> scene_at_factor(const ViewState& v, double factor);
+
 class RenderLoop {
  public:
   // on_publish runs on the loop's thread after each published frame (the viewer wakes its
@@ -118,6 +129,12 @@ class RenderLoop {
   // render governed frames; end: refine.
   void interact(InputPhase phase, ViewState v, double t_ms);
   void interact(InputPhase phase, ViewState v) { interact(phase, std::move(v), now_ms()); }
+
+  // The sample-distance factor of the last governed frame while an interaction runs (1 else):
+  // a TF edit during a drag bakes its scene at it (ViewState::scene_factor), so that neither
+  // its own step's tables, which only the final image needs, nor the loop's re-bake at the
+  // governed step are made per edit.
+  double step_factor_hint() const { return step_factor_hint_.load(std::memory_order_relaxed); }
 
   void set_governor(const GovernorSettings& s);
   GovernorSettings governor() const;
@@ -148,6 +165,7 @@ class RenderLoop {
   RenderFn render_fn_;
   const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::atomic<uint64_t> refine_gen_{0};  // bumped by input: cancels refinement
+  std::atomic<double> step_factor_hint_{1};
   // Bumped by a release, set_view and shutdown: cancels a governed frame in flight (one at
   // full quality only at shutdown, stop_gen_: it may be the final image).
   std::atomic<uint64_t> release_gen_{0};

@@ -21,12 +21,18 @@ struct SceneParams : SceneSettings {
 
 struct BuiltScene {
   std::shared_ptr<const Scene> scene;
+  // The scene's sample distance is step_factor x base_step (SceneParams::step): see
+  // ViewState::scene_factor, which a view of it takes from these.
+  double step_factor = 1;
+  double base_step = 0;
   double bake_us = 0;  // bake_for: summed, point, colour-tau (and the 2D table for preint-full)
   double ess_us = 0;   // classify_macrocells
 };
 
-// Throws Error for parameters bake() rejects.
+// Throws Error for parameters bake() rejects. step_factor > 1 bakes the tables at that multiple
+// of p.step (a TF edit during a drag, at RenderLoop::step_factor_hint(): the governed frames'
+// step), and the ESS map from them (the same map: it depends only on which values are visible).
 BuiltScene build_scene(std::shared_ptr<const PreparedVolume> volume, const TransferFunction& tf,
-                       const SceneParams& p);
+                       const SceneParams& p, double step_factor = 1);
 
 }  // namespace tauview::ui

@@ -233,7 +233,10 @@ void ViewerController::rebuild_scene() {
   if (!scene_dirty_ && !params_changed && scene_tf_revision_ == tf_.revision()) return;
   if (!scene_dirty_) note_input();  // an edit (a new volume is not one)
   try {
-    scene_ = build_scene(volume_->volume, tf_.to_tf(), want);
+    // An edit while a widget is held (a TF point, a slider) is baked at the governed frames'
+    // step: they render it as it is, and the loop bakes the view's own step once, for the final
+    // image (the edit's own-step tables and the loop's re-bake per edit went unused).
+    scene_ = build_scene(volume_->volume, tf_.to_tf(), want, widget_held_ && loop_ ? loop_->step_factor_hint() : 1.0);
     scene_error_.clear();
   } catch (const std::exception& e) {
     scene_error_ = e.what();
@@ -247,6 +250,7 @@ void ViewerController::rebuild_scene() {
 ViewState ViewerController::make_view() {
   ViewState v;
   v.scene = scene_.scene;
+  v.scene_factor = scene_.step_factor, v.base_step = scene_.base_step;
   v.camera = arcball_.camera(volume_->volume->volume().bounding_radius());
   v.options = render_options();
   v.view_w = view_px_w_, v.view_h = view_px_h_;
