@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "error.h"
 #include "volume.h"
@@ -47,6 +48,57 @@ bool BakedTables::range_is_empty(float u_lo, float u_hi) const {
 }
 
 namespace {
+
+// [SECTION] Reused storage of the 2D tables
+//
+// A TF edit bakes new tables while the last ones are still drawn, then drops those. Shaded
+// preint-full's three 2D tables are 4 MiB at 256 entries; freed, glibc returns such blocks to
+// the system, so the next bake wrote into fresh pages: 1024 page faults, 2-4 ms on this VM,
+// more than building the tables. ~BakedTables keeps their vectors here (up to kKeptBytes), and
+// bake() takes one of the same size back. Every entry of a reused table is overwritten.
+class TableStore {
+ public:
+  // A vector of n entries: the last kept one of that size (contents unspecified; the last, as
+  // its pages are the likeliest to be in cache), else a new one.
+  std::vector<Rgba> take(size_t n) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (size_t i = kept_.size(); i-- > 0;)
+        if (kept_[i].size() == n) {
+          std::vector<Rgba> v = std::move(kept_[i]);
+          kept_.erase(kept_.begin() + std::ptrdiff_t(i));
+          return v;
+        }
+    }
+    return std::vector<Rgba>(n);
+  }
+  void give(std::vector<Rgba>& v) {
+    const size_t bytes = v.size() * sizeof(Rgba);
+    if (bytes < kMinBytes || bytes > kKeptBytes) return;  // small ones: malloc keeps those itself
+    std::lock_guard<std::mutex> lock(mutex_);
+    kept_.push_back(std::move(v));
+    size_t total = 0;
+    for (const auto& k : kept_) total += k.size() * sizeof(Rgba);
+    while (total > kKeptBytes) {  // the oldest go first
+      total -= kept_.front().size() * sizeof(Rgba);
+      kept_.erase(kept_.begin());
+    }
+  }
+
+ private:
+  static constexpr size_t kMinBytes = size_t(256) << 10;
+  // Two shaded preint-full sets at 256 entries (one being drawn while the next is baked), or
+  // one 1024-entry `full`.
+  static constexpr size_t kKeptBytes = size_t(16) << 20;
+  std::mutex mutex_;
+  std::vector<std::vector<Rgba>> kept_;
+};
+
+// Never destroyed: tables held by other statics may die after it would.
+TableStore& table_store() {
+  static TableStore* store = new TableStore;
+  return *store;
+}
 
 // Simpson's rule over [u0, u1] of f (exact for the quadratic c tau on each linear piece).
 template <class F>
@@ -151,13 +203,28 @@ BakedTables bake(const TransferFunction& tf, const BakeParams& p) {
   if ((p.full_table || p.full_back_table) && n > 1024)
     throw Error("preint-full needs a table size of 256 or 1024 (its 2D table at " + std::to_string(n) +
                 " entries takes " + std::to_string(size_t(n) * n * 16 >> 20) + " MiB)");
-  if (p.full_table) t.full = full_table(T.data(), n), set_point_diagonal(t.full, t.color_tau, false);
-  if (p.full_back_table) t.full_back = full_back_table(T.data(), n), set_point_diagonal(t.full_back, t.color_tau, true);
+  const size_t n2 = size_t(n) * size_t(n);
+  if (p.full_table) {
+    t.full = table_store().take(n2);
+    full_table_into(T.data(), n, t.full);
+    set_point_diagonal(t.full, t.color_tau, false);
+  }
+  if (p.full_back_table) {
+    t.full_back = table_store().take(n2);
+    full_back_table_into(T.data(), n, t.full_back);
+    set_point_diagonal(t.full_back, t.color_tau, true);
+  }
   if (p.full_table && p.full_back_table) {
-    t.full_lit.reserve(2 * t.full.size());  // no zero-fill before the copy
-    for (size_t e = 0; e < t.full.size(); ++e) t.full_lit.push_back(t.full[e]), t.full_lit.push_back(t.full_back[e]);
+    t.full_lit = table_store().take(2 * n2);
+    Rgba* dst = t.full_lit.data();
+    for (size_t e = 0; e < n2; ++e) dst[2 * e] = t.full[e], dst[2 * e + 1] = t.full_back[e];
   }
   return t;
+}
+
+BakedTables::~BakedTables() {
+  TableStore& store = table_store();
+  store.give(full_lit), store.give(full_back), store.give(full);
 }
 
 BakedTables bake_for(const TransferFunction& tf, const BakeParams& p, const Volume& v) {

@@ -55,6 +55,16 @@ struct BakeParams {
 };
 
 struct BakedTables {
+  BakedTables() = default;
+  BakedTables(const BakedTables&) = default;
+  BakedTables(BakedTables&&) = default;
+  BakedTables& operator=(const BakedTables&) = default;
+  BakedTables& operator=(BakedTables&&) = default;
+  // Hands the 2D tables' storage (full, full_back, full_lit) to the next bake() of the same
+  // size (tables.cpp: a TF edit bakes while the previous tables are still drawn, and baking
+  // shaded preint-full into 4 MiB of fresh pages cost 2-4 ms of page faults per edit).
+  ~BakedTables();
+
   int size = 0;
   float step = 0;
   DataWindow window;
@@ -129,6 +139,9 @@ std::vector<double> summed_integrals(const TransferFunction& tf, const BakeParam
 // MiB); full_back_table about 2.5x that. docs/bench.md has the bench's figures.
 std::vector<Rgba> full_table(const double* T, int n);
 std::vector<Rgba> full_back_table(const double* T, int n);
+// The same into table (n^2 entries; every one is written, whatever it held).
+void full_table_into(const double* T, int n, std::vector<Rgba>& table);
+void full_back_table_into(const double* T, int n, std::vector<Rgba>& table);
 // bake() then replaces the diagonal (f == b, a segment of one value) by the TF's own value at
 // the entry, {c, x = tau d} from color_tau: {c (1 - e^-x), 1 - e^-x}, or back-weighted
 // {c q(x), q(x)}, q(x) = (1 - e^-x (1 + x)) / x. The cell to the right, which full_table()

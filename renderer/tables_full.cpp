@@ -257,9 +257,9 @@ void build_direction(const double* T, int n, bool mirrored, bool back, std::vect
   }
 }
 
-std::vector<Rgba> build(const double* T, int n, bool back) {
+void build(const double* T, int n, bool back, std::vector<Rgba>& table) {
   if (n < 2) throw Error("preint-full needs at least 2 table entries");
-  std::vector<Rgba> table(size_t(n) * size_t(n));
+  if (table.size() != size_t(n) * size_t(n)) throw Error("preint-full: the 2D table's storage has the wrong size");
   // The diagonal: a segment of one value, homogeneous over d, with the cell to its right (the
   // last entry takes the last cell): what T alone defines. bake() replaces it by the TF's value
   // at the entry (set_point_diagonal; tables.h has why).
@@ -278,13 +278,20 @@ std::vector<Rgba> build(const double* T, int n, bool back) {
   }
   build_direction(T, n, false, back, table);
   build_direction(T, n, true, back, table);
+}
+
+std::vector<Rgba> build_new(const double* T, int n, bool back) {
+  std::vector<Rgba> table(size_t(std::max(n, 0)) * size_t(std::max(n, 0)));
+  build(T, n, back, table);
   return table;
 }
 
 }  // namespace
 
-std::vector<Rgba> full_table(const double* T, int n) { return build(T, n, false); }
-std::vector<Rgba> full_back_table(const double* T, int n) { return build(T, n, true); }
+std::vector<Rgba> full_table(const double* T, int n) { return build_new(T, n, false); }
+std::vector<Rgba> full_back_table(const double* T, int n) { return build_new(T, n, true); }
+void full_table_into(const double* T, int n, std::vector<Rgba>& table) { build(T, n, false, table); }
+void full_back_table_into(const double* T, int n, std::vector<Rgba>& table) { build(T, n, true, table); }
 
 void set_point_diagonal(std::vector<Rgba>& table, const std::vector<Rgba>& color_tau, bool back) {
   const size_t n = color_tau.size();

@@ -393,6 +393,42 @@ TEST(FullTable, LitCopyInterleavesBothTablesEntryForEntry) {
   EXPECT_TRUE(bake(tf, p).full_lit.empty());
 }
 
+TEST(FullTable, ReusedStorageGivesTheTablesOfAFreshConstruction) {
+  // bake() takes the 2D tables' storage of dropped tables back (tables.cpp: their pages are
+  // already mapped). Whatever the storage held, the tables are those of a fresh construction,
+  // bit for bit.
+  TransferFunction a, b;
+  a.opacity = {{0, 0.9}, {255, 0.9}};
+  a.color = {{0, 1, 1, 1}, {255, 1, 1, 1}};
+  b.opacity = {{0, 0}, {90, 0.2}, {160, 0.9}, {255, 0.4}};
+  b.color = {{0, 1, 0, 0}, {128, 0.1, 0.9, 0.3}, {255, 0.2, 0.3, 1}};
+  BakeParams p;
+  p.full_table = p.full_back_table = true;
+  p.step = 0.9;
+  const Rgba* old_lit = nullptr;
+  {
+    const BakedTables first = bake(a, p);
+    old_lit = first.full_lit.data();
+  }
+  const BakedTables t = bake(b, p);
+  EXPECT_EQ(t.full_lit.data(), old_lit);  // the last dropped storage of that size comes back
+  const BakedTables u = bake(b, p);       // and a table baked while the others live is new
+  const std::vector<double> T = summed_integrals(b, p);
+  std::vector<Rgba> full = full_table(T.data(), 256), back = full_back_table(T.data(), 256);
+  set_point_diagonal(full, t.color_tau, false), set_point_diagonal(back, t.color_tau, true);
+  for (const BakedTables* x : {&t, &u}) {
+    ASSERT_EQ(x->full.size(), full.size());
+    ASSERT_EQ(x->full_back.size(), back.size());
+    EXPECT_EQ(max_diff(x->full, full), 0.0);
+    EXPECT_EQ(max_diff(x->full_back, back), 0.0);
+    ASSERT_EQ(x->full_lit.size(), 2 * full.size());
+    std::vector<Rgba> even(full.size()), odd(full.size());
+    for (size_t e = 0; e < full.size(); ++e) even[e] = x->full_lit[2 * e], odd[e] = x->full_lit[2 * e + 1];
+    EXPECT_EQ(max_diff(even, full), 0.0);
+    EXPECT_EQ(max_diff(odd, back), 0.0);
+  }
+}
+
 TEST(FullTable, LinearColourSegmentIsTheClosedFormWithinTheCellAverage) {
   // Constant tau, colour c(s) = g s: along the segment s = s_f + (s_b - s_f) x / d, so
   //   C = c(s_f) (1 - e^{-tau d}) + g (s_b - s_f) (1 - e^{-tau d} (1 + tau d)) / (tau d).
