@@ -8,18 +8,25 @@
 //
 // How a segment from s_f (front) to s_b (back) is lit, with lighting linear between its ends
 // (Lum et al. 2004, "interpolated"), or one lighting from the sum of both ends' gradients
-// ("constant"; then D_f = D_b, S_f = S_b):
+// ("constant"; then D_f = D_b, S_f = S_b). Interpolated: the gradient g, not the normal, is
+// what varies linearly from g_f to g_b, so the normal at x in [0, 1] lies between the ends'
+// with weight t(x) = x |g_b| / ((1 - x) |g_f| + x |g_b|) (exact for parallel g_f, g_b), and the
+// lighting is taken linear in t. A segment's emission-weighted x is w = B / A (below), and
+// t(w) = r w with r = A |g_b| / ((A - B) |g_f| + B |g_b|) (magnitude_ratio()): every back
+// weight below is multiplied by r (and clamped to its total). Lum's weights as they are (t = x)
+// give a weak end, such as a segment's end outside a thin shell, half the say where it has
+// almost none: docs/lighting.md has the measurements.
 //   standard:     the point sample: {D c alpha + S alpha, alpha} at s_b.
 //   1D methods:   colour = d/Delta int c tau (D_f + (D_b - D_f) (s - s_f)/Delta) ds
 //                 = (A - B) D_f + B D_b, with A the summed table's average (eq. 1/2) and
 //                 B = ((M(s_b) - M(s_f)) / Delta - s_f A) / Delta from the first-moment table M
 //                 (clamped into [0, A]: rounding of M, a sum over the whole table, must not move
-//                 the weight outside the segment); the specular adds alpha (S_f + w (S_b - S_f))
-//                 with w = B_T / A_T, the opacity's weight. |Delta| < kMinMomentDelta (and every
+//                 the weight outside the segment), then times r (above); the specular adds
+//                 alpha (S_f + w (S_b - S_f)) with w = B_T / A_T, the opacity's weight. |Delta| < kMinMomentDelta (and every
 //                 partial last segment of the same kind) takes the limit B = A / 2.
 //   preint-full:  the self-attenuated 2D table's {C, alpha} and its back-weighted companion
-//                 {C_b, alpha_b} (tables.h full_back): (C - C_b) D_f + C_b D_b + S_f (alpha -
-//                 alpha_b) + S_b alpha_b; a scene without the companion takes the trapezoid
+//                 {C_b, alpha_b} (tables.h full_back), times r from alpha and alpha_b:
+//                 (C - C_b) D_f + C_b D_b + S_f (alpha - alpha_b) + S_b alpha_b; a scene without the companion takes the trapezoid
 //                 C (D_f + D_b) / 2 + alpha (S_f + S_b) / 2. Its partial last segment is 1D.
 #pragma once
 
@@ -31,6 +38,7 @@ struct LitSample {
   float s = 0;
   float g[3] = {0, 0, 0};
   float D = 0, S = 0;
+  float m = 0;  // |g| (interpolated segment lighting)
   float f = 1;  // gradient opacity's factor (1 when it is off)
 };
 
@@ -101,7 +109,7 @@ inline void lit_sample_at(const KernelContext& c, float x, float y, float z, Lit
   } else {
     out.s = sample_grad_at(c, x, y, z, out.g);
   }
-  light_sample(c.light, out.g, out.D, out.S);
+  light_sample(c.light, out.g, out.D, out.S, &out.m);
 }
 
 inline void lit_sample_k(const KernelContext& c, const RaySetup& r, int k, LitSample& out) {
@@ -121,6 +129,17 @@ inline void preint_moment(const BakedTables& t, float sf, float sb, const Rgba& 
   const float a[4] = {A.r, A.g, A.b, A.a};
   const float m[4] = {mb.r - mf.r, mb.g - mf.g, mb.b - mf.b, mb.a - mf.a};
   for (int ch = 0; ch < 4; ++ch) B[ch] = std::clamp((m[ch] * inv - sf * a[ch]) * inv, 0.0f, a[ch]);
+}
+
+// The interpolated lighting's r (header comment) of a segment with total weight a, back
+// weight ab (w = ab / a) and end magnitudes mf, mb: t(w) / w. 1 (Lum's weight) when the weights
+// vanish or an end has no gradient: such an end lies in a plateau, where the gradient stays
+// zero for a stretch instead of growing linearly towards the other end, and the reference is
+// ambient only there too (measured on the Table 1 scene: docs/lighting.md). The SIMD kernels'
+// magnitude_ratio_v() performs the same operations.
+inline float magnitude_ratio(float a, float ab, float mf, float mb) {
+  const float den = (a - ab) * mf + ab * mb;
+  return den > 0.0f && std::min(mf, mb) > 0.0f ? a * mb / den : 1.0f;
 }
 
 // The opacity of a 1D pre-integrated segment of optical depth x (classify_segment()'s).
@@ -154,7 +173,8 @@ inline bool classify_segment_shaded(const KernelContext& c, Method m, const LitS
     return true;
   }
   float Df = f.D, Db = b.D, Sf = f.S, Sb = b.S;
-  if (c.opts.shading.segments == SegmentLighting::constant) {
+  const bool constant = c.opts.shading.segments == SegmentLighting::constant;
+  if (constant) {
     const float g[3] = {f.g[0] + b.g[0], f.g[1] + b.g[1], f.g[2] + b.g[2]};
     light_sample(c.light, g, Df, Sf);
     Db = Df, Sb = Sf;
@@ -166,7 +186,11 @@ inline bool classify_segment_shaded(const KernelContext& c, Method m, const LitS
       out = {e.r * D + e.a * S, e.g * D + e.a * S, e.b * D + e.a * S, e.a};
     } else {
       // Lum et al. with self-attenuation: the back-weighted 2D table (tables.h full_back).
-      const Rgba k = full_lookup(c.tables->full_back.data(), c.tables->size, f.s, b.s);
+      Rgba k = full_lookup(c.tables->full_back.data(), c.tables->size, f.s, b.s);
+      if (!constant) {
+        const float r = magnitude_ratio(e.a, k.a, f.m, b.m);
+        k = {std::min(k.r * r, e.r), std::min(k.g * r, e.g), std::min(k.b * r, e.b), std::min(k.a * r, e.a)};
+      }
       const float spec = Sf * (e.a - k.a) + Sb * k.a;
       out = {(e.r - k.r) * Df + k.r * Db + spec, (e.g - k.g) * Df + k.g * Db + spec,
              (e.b - k.b) * Df + k.b * Db + spec, e.a};
@@ -180,6 +204,11 @@ inline bool classify_segment_shaded(const KernelContext& c, Method m, const LitS
   const Rgba A = preint_average(c.tables->summed.data(), c.tables->size, std::min(f.s, b.s), std::max(f.s, b.s));
   float B[4];
   preint_moment(*c.tables, f.s, b.s, A, B);
+  if (!constant) {
+    const float r = magnitude_ratio(A.a, B[3], f.m, b.m);
+    B[0] = std::min(B[0] * r, A.r), B[1] = std::min(B[1] * r, A.g), B[2] = std::min(B[2] * r, A.b);
+    B[3] = std::min(B[3] * r, A.a);
+  }
   const float w = A.a > 0.0f ? B[3] / A.a : 0.5f;
   float scale = frac;
   if (c.light.go) e.a = segment_alpha(m, A.a * frac * fo), scale = frac * fo;

@@ -21,8 +21,12 @@
 namespace tauview {
 
 // How the pre-integrated methods light a segment (standard lights its point samples).
-//   interpolated: Lum et al. 2004, lighting linear along the segment between its lit front and
-//                 back samples (each sample lit once and reused by the next segment);
+//   interpolated: Lum et al. 2004, lighting linear between the segment's lit front and back
+//                 samples (each sample lit once and reused by the next segment), in the
+//                 parameter the normal follows: the gradient is interpolated, not the normal,
+//                 so its direction at x (0 front, 1 back) is the ends' blended with weight
+//                 t(x) = x |g_b| / ((1 - x) |g_f| + x |g_b|), and the segment takes the lighting
+//                 at t of its emission-weighted position (kernel_shading.h, docs/lighting.md);
 //   constant:     one lighting per segment from the averaged gradient of its two ends.
 enum class SegmentLighting { interpolated, constant };
 const char* segment_lighting_name(SegmentLighting s);
@@ -124,15 +128,18 @@ inline float pow_int(float x, int p) {
 // and interpolations that cancel to within 1e-6, as the reference's |g| > 0.
 inline constexpr float kMinGradient2 = 1e-12f;
 
-// The lighting {D, S} of a sample with (unnormalised) gradient g. Scalar reference of the SIMD
-// kernels' light_v(): the same operations in the same order.
-inline void light_sample(const LightSetup& L, const float g[3], float& D, float& S) {
+// The lighting {D, S} of a sample with (unnormalised) gradient g, and with mag its magnitude
+// |g| (0 below kMinGradient2; the interpolated segment lighting weights its ends by it). Scalar
+// reference of the SIMD kernels' light_v(): the same operations in the same order.
+inline void light_sample(const LightSetup& L, const float g[3], float& D, float& S, float* mag = nullptr) {
   const float g2 = (g[0] * g[0] + g[1] * g[1]) + g[2] * g[2];
   if (!(g2 > kMinGradient2)) {
     D = L.ka, S = 0;
+    if (mag) *mag = 0;
     return;
   }
   const float inv = 1.0f / std::sqrt(g2);
+  if (mag) *mag = g2 * inv;
   const float nl = std::abs(((g[0] * L.l[0] + g[1] * L.l[1]) + g[2] * L.l[2]) * inv);
   const float nh = std::min(std::abs(((g[0] * L.h[0] + g[1] * L.h[1]) + g[2] * L.h[2]) * inv), 1.0f);
   D = L.ka + L.kd * nl;

@@ -434,6 +434,19 @@ TEST(ShadingMoments, WeightOfAStepTf) {
   EXPECT_FLOAT_EQ(B[3], 0.5f * A.a);
 }
 
+TEST(ShadingMoments, MagnitudeRatioMapsTheWeightToTheNormalsParameter) {
+  // t(w) = w |g_b| / ((1 - w) |g_f| + w |g_b|) = r w, here with w = 0.25 (a = 2, ab = 0.5).
+  EXPECT_FLOAT_EQ(magnitude_ratio(2, 0.5f, 3, 3), 1.0f);          // equal magnitudes: Lum's w
+  EXPECT_FLOAT_EQ(0.25f * magnitude_ratio(2, 0.5f, 1, 3), 0.5f);  // 0.25 * 3 / (0.75 + 0.75)
+  EXPECT_FLOAT_EQ(0.25f * magnitude_ratio(2, 0.5f, 3, 1), 0.1f);  // 0.25 * 1 / (2.25 + 0.25)
+  EXPECT_FLOAT_EQ(0.25f * magnitude_ratio(2, 0.5f, 1e-3f, 5), 0.25f * 5 / (0.75f * 1e-3f + 1.25f));
+  // An end without gradient (a plateau) keeps Lum's weight; no weight: finite.
+  EXPECT_FLOAT_EQ(magnitude_ratio(2, 0.5f, 0, 5), 1.0f);
+  EXPECT_FLOAT_EQ(magnitude_ratio(2, 0.5f, 5, 0), 1.0f);
+  EXPECT_FLOAT_EQ(magnitude_ratio(2, 0.5f, 0, 0), 1.0f);
+  EXPECT_FLOAT_EQ(magnitude_ratio(0, 0, 1, 3), 1.0f);
+}
+
 // [SECTION] Invariances: ESS on/off and 1 vs N threads bit-identical
 
 TEST(ShadingInvariance, EssAndThreadsIdentical) {
@@ -476,9 +489,9 @@ TEST(ShadingShell, InterpolatedAgainstConstantLighting) {
   ro.shading = sh;
   ro.threads = 0;
   const Frame ref = test::render(rs, cam, ro);
-  for (Method m : {Method::preint_exact, Method::preint, Method::preint_full}) {
+  for (Method m : {Method::preint_exact, Method::preint, Method::preint_simple, Method::preint_full}) {
     std::printf("%-13s %5s %12s %12s\n", method_name(m), "d", "interpolated", "constant");
-    for (double d : {0.25, 0.5, 1.0, 1.5, 2.0}) {
+    for (double d : {0.25, 0.5, 0.75, 1.0, 1.5, 2.0}) {
       Scene s = make_scene(pv, tf, m, d, std::nullopt, std::nullopt, 256, true);
       RenderOptions o = opts(m, 64, 64);
       o.shading = sh;
@@ -487,16 +500,16 @@ TEST(ShadingShell, InterpolatedAgainstConstantLighting) {
       o.shading.segments = SegmentLighting::constant;
       const double e_const = compare(test::render(s, cam, o), ref).rmse;
       std::printf("%-13s %5.2f %12.5f %12.5f\n", "", d, e_int, e_const);
-      // With the raw gradients stored (magnitude-weighted, as the reference's), the constant
-      // lighting of a segment, from the sum of its ends' gradients, is the reference's own
-      // lighting at the segment's middle; on this thin shell it beats the interpolated one at
-      // d = 0.5 (preint-full 0.00195 against 0.00233; within 2% elsewhere). With unit normals
-      // the interpolated one was at least as good at every d. The interpolated one still wins
-      // at d = 1 (by 7-9%).
-      EXPECT_LE(e_int, e_const * 1.25) << method_name(m) << " d " << d;
-      if (d == 1.0) {
-        EXPECT_LT(e_int, e_const * 0.97) << method_name(m) << " d " << d;
-      }
+      // The known answer. Lum's weights with t = x (before the magnitude ratio r of
+      // kernel_shading.h) lost at d = 0.5 and 0.75 on every method here (preint-full 0.00233
+      // against 0.00195) and won at d = 1.
+      // One exception, `preint` (the paper's method) at d = 0.25: 0.00325 against 0.00322. Its
+      // colour has no self-attenuation, so its images are too bright (mean error +0.0011 unlit),
+      // and there the constant lighting, the darker of the two, wins by cancelling that bias:
+      // against the exact lighting of the same segments (docs/lighting.md) the interpolated
+      // one is 2.6x closer (0.00048 against 0.00126). 2% is allowed for it there only.
+      const double slack = m == Method::preint && d == 0.25 ? 1.02 : 1.0;
+      EXPECT_LE(e_int, e_const * slack) << method_name(m) << " d " << d;
     }
   }
 }

@@ -26,6 +26,7 @@ struct LitV {
   F fx, fy, fz;
   I base;  // precomputed gradients: the cell's first voxel (gradient opacity's magnitudes)
   F D = fset(0.0f), S = fset(0.0f);  // set by light_v() only when a classified segment needs them
+  F m = fset(0.0f);                  // |g|, set with them (interpolated segment lighting)
   F f = fset(1.0f);                  // set by go_v() only with gradient opacity
 };
 
@@ -215,11 +216,12 @@ inline F pow_int_v(F x, int p) {
 }
 
 // lighting.h light_sample().
-inline void light_v(const LightV& L, const F g[3], F& D, F& S) {
+inline void light_v(const LightV& L, const F g[3], F& D, F& S, F* mag = nullptr) {
   const F one = fset(1.0f);
   const F g2 = (g[0] * g[0] + g[1] * g[1]) + g[2] * g[2];
   const M has = fset(kMinGradient2) < g2;
   const F inv = one / vsqrt(g2);
+  if (mag) *mag = sel(has, g2 * inv, fset(0.0f));
   const F nl = vabs(((g[0] * L.l[0] + g[1] * L.l[1]) + g[2] * L.l[2]) * inv);
   const F nh = vmin(vabs(((g[0] * L.h[0] + g[1] * L.h[1]) + g[2] * L.h[2]) * inv), one);
   D = sel(has, L.ka + L.kd * nl, L.ka);
@@ -249,11 +251,20 @@ inline void scale_segment_v(F& r, F& g, F& b, F& alpha, F fo) {
 
 // [SECTION] Shaded packet loop
 
+// kernel_shading.h magnitude_ratio(): the interpolated lighting's r of a segment (total weight
+// a, back weight ab, end magnitudes gf, gb).
+inline F magnitude_ratio_v(F a, F ab, F gf, F gb) {
+  const F zero = fset(0.0f);
+  const F den = (a - ab) * gf + ab * gb;
+  return sel((zero < den) & (zero < vmin(gf, gb)), a * gb / den, fset(1.0f));
+}
+
 // classify_segment_shaded() of a pre-integrated segment from its unlit average e = A (eq. 1/2,
 // from preint_pair_v) and alpha: the lit colour, frac = the segment's fraction of a step
-// (nullptr: 1, no multiplication, as x * 1 = x).
+// (nullptr: 1, no multiplication, as x * 1 = x); gm = the ends' |g| (interpolated), nullptr for
+// the constant lighting.
 inline void lit_preint_v(const F A[4], const F mf[4], const F mb[4], F sf, F sb, F alpha, F Df, F Db, F Sf, F Sb,
-                         const F* frac, F out[3]) {
+                         const F* frac, const F* gm, F out[3]) {
   const F zero = fset(0.0f), half = fset(0.5f);
   const F delta = sb - sf;
   const M small = vabs(delta) < fset(kMinMomentDelta);
@@ -262,6 +273,10 @@ inline void lit_preint_v(const F A[4], const F mf[4], const F mb[4], F sf, F sb,
   for (int ch = 0; ch < 4; ++ch) {
     const F b = vmin(vmax(((mb[ch] - mf[ch]) * inv - sf * A[ch]) * inv, zero), A[ch]);
     B[ch] = sel(small, A[ch] * half, b);
+  }
+  if (gm) {
+    const F r = magnitude_ratio_v(A[3], B[3], gm[0], gm[1]);
+    for (int ch = 0; ch < 4; ++ch) B[ch] = vmin(B[ch] * r, A[ch]);
   }
   const F w = sel(zero < A[3], B[3] / A[3], half);
   const F spec = alpha * (Sf + w * (Sb - Sf));
@@ -303,7 +318,7 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
     };
     auto light = [&](LitV& o) {
       ready(o);
-      light_v(L, o.g, o.D, o.S);
+      light_v(L, o.g, o.D, o.S, &o.m);
     };
     // The segment's end lighting: per sample (interpolated; f is lit unless f_done, b is
     // lit here), or from the gradient sum (f has its gradient when f_done).
@@ -372,6 +387,10 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
               F kb[4];
               if (kt.full_lit) full_lit_lerp_v(kt.full_lit, cell, kt.size, e, kb);
               else full_lerp_v(kt.full, cell, kt.size, e), full_lerp_v(kt.full_back, cell, kt.size, kb);
+              if (!constant) {  // kernel_shading.h: the back weights times r
+                const F r = magnitude_ratio_v(e[3], kb[3], prev.m, cur.m);
+                for (int ch = 0; ch < 4; ++ch) kb[ch] = vmin(kb[ch] * r, e[ch]);
+              }
               const F spec = Sf * (e[3] - kb[3]) + Sb * kb[3];
               add_scaled(m, (e[0] - kb[0]) * Df + kb[0] * Db + spec, (e[1] - kb[1]) * Df + kb[1] * Db + spec,
                          (e[2] - kb[2]) * Df + kb[2] * Db + spec, e[3], fo);
@@ -394,7 +413,8 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
             // Gradient opacity scales A's extinction and colour by fo (kernel_shading.h).
             const F alpha = segment_alpha_v<Mth>(go ? A[3] * fo : A[3]);
             F o[3];
-            lit_preint_v(A, mp, mc, prev.s, s, alpha, Df, Db, Sf, Sb, go ? &fo : nullptr, o);
+            const F gm[2] = {prev.m, cur.m};
+            lit_preint_v(A, mp, mc, prev.s, s, alpha, Df, Db, Sf, Sb, go ? &fo : nullptr, constant ? nullptr : gm, o);
             rp = rc, prev_read = true;
             for (int ch = 0; ch < 4; ++ch) mp[ch] = mc[ch];
             acc.add(m, o[0], o[1], o[2], alpha);
@@ -443,7 +463,8 @@ void run_tile_shaded(const KernelContext& c, const KernelTables& kt, const Tile&
             const F scale = go ? tail * ((prev.f + b.f) * half) : tail;
             const F alpha = segment_alpha_v<Mth>(go ? (A[3] * tail) * ((prev.f + b.f) * half) : A[3] * tail);
             F o[3];
-            lit_preint_v(A, m0, m1, prev.s, b.s, alpha, Df, Db, Sf, Sb, &scale, o);
+            const F gm[2] = {prev.m, b.m};
+            lit_preint_v(A, m0, m1, prev.s, b.s, alpha, Df, Db, Sf, Sb, &scale, constant ? nullptr : gm, o);
             acc.add(m, o[0], o[1], o[2], alpha);
           }
         }
