@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
 #include "error.h"
@@ -554,6 +555,27 @@ void bench_scene(const BenchConfig& c, Renderer& renderer, int threads, Isa isa,
     cost.full_ms = full_ms(256, 101);
     cost.full_1024_ms = full_ms(1024, 11);
     cost.full_4096_ms = full_ms(4096, 3);
+    // Shaded preint-full's whole bake (both 2D tables, their interleaved copy, the moments), as
+    // the viewer's edits: each on a thread of its own while the previous tables are alive,
+    // those dropped after it.
+    {
+      Settings q = set;
+      q.scene.method = Method::preint_full, q.scene.step = ratio_step, q.scene.table_size = 256;
+      q.shading.on = true;
+      const BakeParams lp = bake_params_for(q, pv.volume());
+      auto prev = std::make_shared<const BakedTables>(bake_for(s.tf, lp, pv.volume()));
+      std::vector<double> t_ms;
+      for (int i = 0; i < 31; ++i) {
+        std::shared_ptr<const BakedTables> next;
+        std::thread([&] {
+          const auto t0 = Clock::now();
+          next = std::make_shared<const BakedTables>(bake_for(s.tf, lp, pv.volume()));
+          t_ms.push_back(ms_since(t0));
+        }).join();
+        prev = next;
+      }
+      cost.lit_full_bake_ms = median(t_ms);
+    }
     out.tf_cost = cost;
   }
 

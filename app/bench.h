@@ -99,6 +99,7 @@ struct TfChangeCost {
   double classify_us = 0;  // classify_macrocells()
   double full_ms = 0;      // preint-full's 2D table alone (full_table(), 256 entries, one core)
   double full_1024_ms = 0, full_4096_ms = 0;  // the same with 1024 and 4096 entries
+  double lit_full_bake_ms = 0;  // bake_for() of shaded preint-full (256 entries), as a lit TF edit
 };
 
 // One-thread speed ratios, preint at the table's larger d.

@@ -88,6 +88,7 @@ Json to_json(const BenchResult& r) {
       t.set("preint_full_table_ms", Json::number(s.tf_cost->full_ms));
       t.set("preint_full_table_1024_ms", Json::number(s.tf_cost->full_1024_ms));
       t.set("preint_full_table_4096_ms", Json::number(s.tf_cost->full_4096_ms));
+      t.set("preint_full_lit_bake_ms", Json::number(s.tf_cost->lit_full_bake_ms));
       sj.set("tf_change", std::move(t));
     }
     if (s.ratios) {
@@ -219,7 +220,8 @@ std::string extras_text(const SceneResult& s, const std::string& bullet) {
     o << bullet << "TF change: bake() " << fmt("%.1f", s.tf_cost->bake_us) << " us, classify_macrocells "
       << fmt("%.1f", s.tf_cost->classify_us) << " us, preint-full's 2D table "
       << fmt("%.3f", s.tf_cost->full_ms) << " ms (1024 entries " << fmt("%.1f", s.tf_cost->full_1024_ms)
-      << " ms, 4096 " << fmt("%.0f", s.tf_cost->full_4096_ms) << " ms) (medians)\n";
+      << " ms, 4096 " << fmt("%.0f", s.tf_cost->full_4096_ms) << " ms), shaded preint-full's whole bake "
+      << fmt("%.2f", s.tf_cost->lit_full_bake_ms) << " ms (medians)\n";
   if (s.ratios) {
     const auto& q = *s.ratios;
     o << bullet << "one thread, " << method_name(q.method) << " d=" << fmt("%g", q.step) << ": best ("
