@@ -32,6 +32,7 @@ tauview_test(json_test SOURCES json_test.cpp LABELS unit)
 tauview_test(transfer_function_test SOURCES transfer_function_test.cpp LABELS unit)
 tauview_test(alpha_test SOURCES alpha_test.cpp LABELS unit)
 tauview_test(tables_test SOURCES tables_test.cpp LABELS unit)
+tauview_test(tables_threads_test SOURCES tables_threads_test.cpp LABELS unit threads)
 # The empty-space map against its previous construction (random volumes, known map).
 tauview_test(empty_space_test SOURCES empty_space_test.cpp LABELS unit)
 tauview_test(volume_io_test SOURCES volume_io_test.cpp LABELS unit)
