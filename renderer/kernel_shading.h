@@ -22,12 +22,14 @@
 //                 B = ((M(s_b) - M(s_f)) / Delta - s_f A) / Delta from the first-moment table M
 //                 (clamped into [0, A]: rounding of M, a sum over the whole table, must not move
 //                 the weight outside the segment), then times r (above); the specular adds
-//                 alpha (S_f + w (S_b - S_f)) with w = B_T / A_T, the opacity's weight. |Delta| < kMinMomentDelta (and every
-//                 partial last segment of the same kind) takes the limit B = A / 2.
+//                 alpha (S_f + w (S_b - S_f)) with w = B_T / A_T, the opacity's weight.
+//                 |Delta| < kMinMomentDelta (and every partial last segment of the same kind)
+//                 takes the limit B = A / 2.
 //   preint-full:  the self-attenuated 2D table's {C, alpha} and its back-weighted companion
 //                 {C_b, alpha_b} (tables.h full_back), times r from alpha and alpha_b:
-//                 (C - C_b) D_f + C_b D_b + S_f (alpha - alpha_b) + S_b alpha_b; a scene without the companion takes the trapezoid
-//                 C (D_f + D_b) / 2 + alpha (S_f + S_b) / 2. Its partial last segment is 1D.
+//                 (C - C_b) D_f + C_b D_b + S_f (alpha - alpha_b) + S_b alpha_b; a scene
+//                 without the companion takes the trapezoid C (D_f + D_b) / 2 +
+//                 alpha (S_f + S_b) / 2. Its partial last segment is 1D.
 #pragma once
 
 #include "kernel.h"
