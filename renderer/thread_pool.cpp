@@ -1,6 +1,13 @@
 #include "thread_pool.h"
 
 #include <algorithm>
+#include <cerrno>
+
+#if defined(__linux__)
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 namespace tauview {
 
@@ -9,6 +16,26 @@ uint64_t pack(uint32_t front, uint32_t back) { return uint64_t(back) << 32 | fro
 uint32_t front_of(uint64_t b) { return uint32_t(b); }
 uint32_t back_of(uint64_t b) { return uint32_t(b >> 32); }
 }  // namespace
+
+int this_thread_nice() {
+#if defined(__linux__)
+  // On Linux PRIO_PROCESS with a thread id is that one thread's nice value (not POSIX's process).
+  errno = 0;
+  const int n = getpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid)));
+  return n == -1 && errno ? 0 : n;
+#else
+  return 0;
+#endif
+}
+
+bool lower_this_thread_priority(int nice) {
+  if (nice <= 0) return true;
+#if defined(__linux__)
+  return setpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid)), std::min(19, this_thread_nice() + nice)) == 0;
+#else
+  return false;
+#endif
+}
 
 int ThreadPool::hardware_threads() { return std::max(1, int(std::thread::hardware_concurrency())); }
 

@@ -19,6 +19,16 @@
 
 namespace tauview {
 
+// Lowers the calling thread's scheduling priority by `nice` steps (Linux: adds to its nice value,
+// at most 19; the threads it creates afterwards inherit the value, so a thread that lowers
+// itself before building its ThreadPool runs the pool's workers at it too). The viewer's render
+// loop does this so that on 2 cores the UI thread's short jobs (a TF edit's bake, the UI's
+// frame) take a core at once instead of waiting behind the render threads (docs/viewer.md).
+// nice <= 0: nothing. False where unsupported or refused.
+bool lower_this_thread_priority(int nice);
+// The calling thread's nice value (0 where unsupported).
+int this_thread_nice();
+
 class ThreadPool {
  public:
   // workers < 0: hardware_concurrency() - 1 (the caller is the remaining thread).

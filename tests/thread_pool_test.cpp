@@ -96,5 +96,32 @@ TEST(ThreadPool, EveryProloguePartFinishesBeforeTheFirstIndex) {
     }
 }
 
+TEST(ThreadPool, APoolMadeByALoweredThreadRunsEveryWorkerAtItsPriority) {
+  // The viewer's render loop lowers its own thread and then makes the renderer's pool: every
+  // worker must run at the lowered priority, and only that thread (not the process) is lowered.
+  const int base = this_thread_nice();
+  if (base > 19 - 3) GTEST_SKIP() << "already at nice " << base;
+  std::vector<int> seen(3, -100);
+  int lowered = -100;
+  bool ok = false;
+  std::thread t([&] {
+    ok = lower_this_thread_priority(3);
+    lowered = this_thread_nice();
+    ThreadPool pool(2);
+    // Many indices with a short wait each, so that every slot takes part.
+    pool.run(3 * 32, 3, [&](int, int slot) {
+      seen[size_t(slot)] = this_thread_nice();  // the same value from any index of a slot
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    });
+  });
+  t.join();
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(lowered, base + 3);
+  for (int slot = 0; slot < 3; ++slot) EXPECT_EQ(seen[size_t(slot)], base + 3) << "slot " << slot;
+  EXPECT_EQ(this_thread_nice(), base);  // the caller of the test is untouched
+  EXPECT_TRUE(lower_this_thread_priority(0));
+  EXPECT_EQ(this_thread_nice(), base);
+}
+
 }  // namespace
 }  // namespace tauview

@@ -216,6 +216,37 @@ TEST(RenderLoop, TheFirstViewIsOneGridImageThenOneWholeRender) {
   EXPECT_EQ(fake.calls[1].height(96), 96);
 }
 
+TEST(RenderLoop, ItsRendersRunAtTheLoweredPriorityAndTheCallersThreadKeepsItsOwn) {
+  // render_nice: the loop's thread (which makes the renderer and its pool) runs at nice +N, so
+  // the viewer's UI thread gets a core at once for its edits; the caller stays where it was.
+  const int base = this_thread_nice();
+  if (base > 19 - 5) GTEST_SKIP() << "already at nice " << base;
+  BlockingFake fake;
+  std::atomic<int> render_nice{-100};
+  {
+    RenderLoop loop({},
+                    [&](const Scene& s, const Camera& c, const RenderOptions& o, Frame& f, const CancelToken* t) {
+                      render_nice = this_thread_nice();
+                      return fake.render(s, c, o, f, t);
+                    },
+                    5);
+    loop.set_view(view_of(spheres_scene(), 64, 48, 0));
+    ASSERT_TRUE(loop.wait_final(20));
+  }
+  EXPECT_EQ(render_nice.load(), base + 5);
+  EXPECT_EQ(this_thread_nice(), base);
+  {  // 0: the caller's priority
+    RenderLoop loop({},
+                    [&](const Scene& s, const Camera& c, const RenderOptions& o, Frame& f, const CancelToken* t) {
+                      render_nice = this_thread_nice();
+                      return fake.render(s, c, o, f, t);
+                    });
+    loop.set_view(view_of(spheres_scene(), 64, 48, 0));
+    ASSERT_TRUE(loop.wait_final(20));
+  }
+  EXPECT_EQ(render_nice.load(), base);
+}
+
 TEST(RenderLoop, TheRedundantLayoutBuildsAsideAndTheImagesStayTheSame) {
   // A fresh volume whose redundant layout is not built: the loop builds it on its own thread and
   // renders the plain layout meanwhile; the final images equal full renders with the redundant

@@ -69,8 +69,11 @@ std::shared_ptr<const Scene> scene_at_factor(const ViewState& v, double factor) 
 
 // [SECTION] Public calls
 
-RenderLoop::RenderLoop(std::function<void()> on_publish, RenderFn render)
-    : on_publish_(std::move(on_publish)), render_fn_(std::move(render)), thread_([this] { run(); }) {}
+RenderLoop::RenderLoop(std::function<void()> on_publish, RenderFn render, int render_nice)
+    : on_publish_(std::move(on_publish)),
+      render_fn_(std::move(render)),
+      render_nice_(render_nice),
+      thread_([this] { run(); }) {}
 
 RenderLoop::~RenderLoop() {
   {
@@ -303,6 +306,8 @@ struct RenderLoop::Worker {
 };
 
 void RenderLoop::run() {
+  // Before the Worker: its pools' threads (and the Renderer's, made on first use) inherit it.
+  lower_this_thread_priority(render_nice_);
   Worker w(*this);
   for (;;) {
     ViewState v;

@@ -110,11 +110,17 @@ using RenderFn = std::function<RenderStats(const Scene&, const Camera&, const Re
 // a bake at that factor from the view's own step computes, so the tables are the same bits.
 std::shared_ptr<const Scene> scene_at_factor(const ViewState& v, double factor);
 
+// The viewer's RenderLoop render_nice (see the constructor); the interaction bench's default.
+inline constexpr int kViewerRenderNice = 10;
+
 class RenderLoop {
  public:
   // on_publish runs on the loop's thread after each published frame (the viewer wakes its
-  // event loop with it). render: see RenderFn.
-  explicit RenderLoop(std::function<void()> on_publish = {}, RenderFn render = {});
+  // event loop with it). render: see RenderFn. render_nice > 0: the loop's thread and every
+  // thread it starts (the renderer's pool, the compose pool, the layout build) run at nice
+  // +render_nice (lower_this_thread_priority), so the caller's thread, the viewer's UI thread,
+  // takes a core at once for its edits and frames; 0: at the caller's priority.
+  explicit RenderLoop(std::function<void()> on_publish = {}, RenderFn render = {}, int render_nice = 0);
   ~RenderLoop();
   RenderLoop(const RenderLoop&) = delete;
   RenderLoop& operator=(const RenderLoop&) = delete;
@@ -163,6 +169,7 @@ class RenderLoop {
 
   std::function<void()> on_publish_;
   RenderFn render_fn_;
+  const int render_nice_;
   const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::atomic<uint64_t> refine_gen_{0};  // bumped by input: cancels refinement
   std::atomic<double> step_factor_hint_{1};

@@ -30,7 +30,7 @@ ViewerController::ViewerController(const ViewerConfig& cfg, std::function<void()
     : cfg_(cfg),
       settings_(cfg.settings),
       background_(cfg.background),
-      loop_(std::make_unique<RenderLoop>(wake)) {
+      loop_(std::make_unique<RenderLoop>(wake, RenderFn{}, kViewerRenderNice)) {
   loader_.set_on_done(std::move(wake));
   const Settings& s = cfg_.settings;
   if (s.camera.orientation) {
