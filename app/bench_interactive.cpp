@@ -7,6 +7,8 @@
 
 #include "bench.h"
 
+#include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <numbers>
 #include <sstream>
@@ -34,6 +37,21 @@ using ui::RenderLoop;
 using ui::ViewState;
 
 namespace {
+
+// This thread's CPU time and scheduling counters (Linux: RUSAGE_THREAD), for the TF drag's edits.
+struct ThreadUsage {
+  double cpu_ms = 0;
+  long involuntary = 0, voluntary = 0, faults = 0;
+};
+ThreadUsage thread_usage() {
+  ThreadUsage u;
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  u.cpu_ms = double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) / 1e6;
+  rusage ru{};
+  if (getrusage(RUSAGE_THREAD, &ru) == 0) u.involuntary = ru.ru_nivcsw, u.voluntary = ru.ru_nvcsw, u.faults = ru.ru_minflt;
+  return u;
+}
 
 void logf(const InteractiveConfig& c, const std::string& s) {
   if (c.log) std::fprintf(c.log, "bench interactive: %s\n", s.c_str());
@@ -121,6 +139,10 @@ Prepared prepare(const InteractiveConfig& c, const InteractiveVolume& iv) {
   }
   p.volume = std::move(pv);
   p.params.step = c.step;
+  // Once, as the viewer's loader does (its editor passes its window with every edit): without
+  // it each build_scene scanned a 16-bit volume for its value range (default_window), 12 ms of
+  // ct_head's 15 ms CPU time per edit, outside the table time reported.
+  p.params.window = default_window(p.volume->volume());
   p.params.threshold = iv.threshold;
   p.params.shade = c.shading.on;
   return p;
@@ -165,9 +187,14 @@ struct Recorder {
 };
 
 // Sends events at hz from now for `seconds`, the view of event k from make(k, n); returns the
-// views by tag (tag = k + 1) and the release time.
+// views by tag (tag = k + 1) and the release time. keep_scenes false: each view but the last
+// drops its scene once the loop has it (analyse gets them back from its scene_of), as the viewer
+// drops an edit's scene: the bench holding all of a TF drag's scenes kept every edit's tables
+// alive, so each bake wrote into fresh pages (about 1040 page faults per lit edit on bonsai,
+// 2.4 ms of the edit's 5.3 ms CPU time) where the viewer's reuses the last ones (TableStore).
 template <class Make>
-double drive(RenderLoop& loop, double seconds, double hz, Make make, std::vector<ViewState>& views) {
+double drive(RenderLoop& loop, double seconds, double hz, Make make, std::vector<ViewState>& views,
+             bool keep_scenes = true) {
   const int n = std::max(1, int(std::lround(seconds * hz)));
   const double t0 = loop.now_ms();
   for (int k = 0; k <= n; ++k) {
@@ -178,6 +205,7 @@ double drive(RenderLoop& loop, double seconds, double hz, Make make, std::vector
     v.tag = views.size() + 1;
     views.push_back(v);
     loop.interact(k == 0 ? InputPhase::start : InputPhase::move, v, loop.now_ms());
+    if (!keep_scenes && views.size() >= 2) views[views.size() - 2].scene.reset();
   }
   const double release = loop.now_ms();
   loop.interact(InputPhase::end, views.back(), release);
@@ -226,10 +254,21 @@ Frame full_render(Renderer& r, const ViewState& v) {
   return f;
 }
 
+// A view's scene again (its own step) by its index, for the views drive() dropped it from.
+using SceneOf = std::function<std::shared_ptr<const Scene>(size_t)>;
+
+// views[i], its scene rebuilt by scene_of where drive() dropped it.
+ViewState view_at(const std::vector<ViewState>& views, size_t i, const SceneOf& scene_of) {
+  ViewState v = views[i];
+  if (!v.scene && scene_of) v.scene = scene_of(i), v.scene_factor = 1, v.base_step = 0;
+  return v;
+}
+
 // The figures of one scenario: frames shown between `begin` and `release` (the interaction),
 // and after it the refinement to the final image.
 void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<DisplayFrame>& frames,
-             const std::vector<ViewState>& views, double begin, double release, InteractiveResult& out) {
+             const std::vector<ViewState>& views, double begin, double release, InteractiveResult& out,
+             const SceneOf& scene_of = {}) {
   std::vector<double> times, scales, latencies, render, convert, overhead, mispredict, step_ratio;
   std::vector<const DisplayFrame*> shown;
   double last = -1;
@@ -284,7 +323,7 @@ void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<D
   for (const DisplayFrame* fp : compared) {
     const DisplayFrame& f = *fp;
     if (f.tag == 0 || f.tag > views.size()) continue;
-    psnr.push_back(psnr_of(*f.frame, full_render(renderer, views[f.tag - 1])));
+    psnr.push_back(psnr_of(*f.frame, full_render(renderer, view_at(views, f.tag - 1, scene_of))));
   }
   if (!psnr.empty()) {
     const double m = percentile(psnr, 50);
@@ -292,10 +331,10 @@ void analyse(const InteractiveConfig& c, Renderer& renderer, const std::vector<D
     else out.psnr_median = 99.0;  // identical: reported as 99 dB
   }
   if (final_frame && final_frame->tag >= 1 && final_frame->tag <= views.size()) {
-    Frame ref = full_render(renderer, views[final_frame->tag - 1]);
+    const ViewState v = view_at(views, final_frame->tag - 1, scene_of);
+    Frame ref = full_render(renderer, v);
     // One full frame: the median of three renders into the reused frame, as the viewer's pooled
     // frames are (a single render into a new frame also timed its zero-fill and page faults).
-    const ViewState& v = views[final_frame->tag - 1];
     RenderOptions o = v.options;
     o.width = v.view_w, o.height = v.view_h;
     std::vector<double> full;
@@ -352,7 +391,7 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
     const Prepared p = prepare(c, iv);
     const ui::BuiltScene base = ui::build_scene(p.volume, p.tf, p.params);
     Recorder rec;
-    RenderLoop loop([&] { rec.on_publish(); });
+    RenderLoop loop([&] { rec.on_publish(); }, {}, c.render_nice);
     rec.loop = &loop;
     ui::GovernorSettings gs;
     gs.target_fps = c.target_fps;
@@ -386,7 +425,8 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
     }
     {  // tf-drag: a control point dragged for 2 s; each edit (60 Hz) rebuilds the tables
       std::vector<ViewState> views;
-      std::vector<double> table_ms;
+      std::vector<double> table_ms, table_cpu_ms;
+      double involuntary = 0, voluntary = 0, faults = 0;
       begin_scenario(loop, rec, make_view(c, p, base.scene, 30, 0));
       const double begin = loop.now_ms();
       // As the viewer: its UI thread takes the editor's newest TF and rebuilds the scene once
@@ -396,16 +436,29 @@ std::vector<InteractiveResult> run_interactive_bench(const InteractiveConfig& c)
       const double edit_hz = std::min(c.event_hz, 60.0);
       const double release = drive(loop, c.drag_s, edit_hz, [&](int k, int n) {
         // At the governed frames' step, as the viewer bakes an edit while the point is held.
+        const ThreadUsage u0 = thread_usage();
         const ui::BuiltScene b = ui::build_scene(p.volume, dragged(p.tf, double(k) / n), p.params, loop.step_factor_hint());
+        const ThreadUsage u1 = thread_usage();
         table_ms.push_back((b.bake_us + b.ess_us) / 1000);
+        table_cpu_ms.push_back(u1.cpu_ms - u0.cpu_ms);
+        involuntary += double(u1.involuntary - u0.involuntary), voluntary += double(u1.voluntary - u0.voluntary);
+        faults += double(u1.faults - u0.faults);
         ViewState v = make_view(c, p, b.scene, 30, 0);
         v.scene_factor = b.step_factor, v.base_step = b.base_step;
         return v;
-      }, views);
+      }, views, false);
       loop.wait_final(120);
       InteractiveResult r = result("tf-drag");
-      analyse(c, renderer, rec.take(), views, begin, release, r);
-      if (!table_ms.empty()) r.table_ms_p50 = percentile(table_ms, 50), r.table_ms_p95 = percentile(table_ms, 95);
+      const int n_edits = int(views.size()) - 1;
+      analyse(c, renderer, rec.take(), views, begin, release, r, [&](size_t i) {
+        return ui::build_scene(p.volume, dragged(p.tf, double(i) / std::max(1, n_edits)), p.params).scene;
+      });
+      if (!table_ms.empty()) {
+        r.table_ms_p50 = percentile(table_ms, 50), r.table_ms_p95 = percentile(table_ms, 95);
+        const double n = double(table_ms.size());
+        r.table_cpu_ms_p50 = percentile(table_cpu_ms, 50);
+        r.table_involuntary = involuntary / n, r.table_voluntary = voluntary / n, r.table_faults = faults / n;
+      }
       results.push_back(r);
       logf(c, format_interactive_text({r}));
     }
@@ -527,7 +580,10 @@ std::string format_interactive_text(const std::vector<InteractiveResult>& rs) {
   for (const InteractiveResult& r : rs)
     if (r.table_ms_p50)
       o << "tf-drag of " << r.volume << " (" << tf_cell(r) << "): each edit's table bake and ESS classification "
-        << f(r.table_ms_p50, "%.2f") << " ms median, " << f(r.table_ms_p95, "%.2f") << " ms p95\n";
+        << f(r.table_ms_p50, "%.2f") << " ms median, " << f(r.table_ms_p95, "%.2f") << " ms p95; its CPU time "
+        << f(r.table_cpu_ms_p50, "%.2f") << " ms median; per edit " << f(r.table_involuntary, "%.2f")
+        << " involuntary and " << f(r.table_voluntary, "%.2f") << " voluntary context switches, "
+        << f(r.table_faults, "%.1f") << " minor faults\n";
   if (!rs.empty() && rs[0].shading.on) {
     const Shading& sh = rs[0].shading;
     char b[160];

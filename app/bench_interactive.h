@@ -42,6 +42,9 @@ struct InteractiveConfig {
   int psnr_frames = 4;           // governed frames per scenario compared with a full render
   std::optional<std::string> shared_dir;
   std::FILE* log = stderr;
+  // The loop's threads (the renderer's pool, its own) at nice +render_nice, as the viewer runs
+  // them (RenderLoopOptions); 0: at the driving thread's priority (--render-nice).
+  int render_nice = 0;
 };
 
 // One scenario on one volume; a figure that does not apply is empty (JSON null).
@@ -58,6 +61,11 @@ struct InteractiveResult {
   // tf-drag only: each event's scene rebuild (table bake + ESS classification, on the driving
   // thread as the viewer's UI thread does it), ms.
   std::optional<double> table_ms_p50, table_ms_p95;
+  // ... the same edits' CPU time on that thread (CLOCK_THREAD_CPUTIME_ID, median, ms) and, per
+  // edit (means, RUSAGE_THREAD), the times another thread took its core (involuntary context
+  // switches), it slept (voluntary: a lock, the allocator) and its minor page faults: where the
+  // wall time beyond the CPU time goes (text output only).
+  std::optional<double> table_cpu_ms_p50, table_involuntary, table_voluntary, table_faults;
   // Where the governed frames' display interval goes (medians, ms; text output only): the
   // render, the 8-bit copy, and everything outside the render as the governor saw it.
   std::optional<double> render_ms_p50, convert_ms_p50, overhead_ms_p50;

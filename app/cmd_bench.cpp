@@ -4,6 +4,7 @@
 
 #include "bench.h"
 #include "bench_interactive.h"
+#include "render_loop.h"
 #include "cli.h"
 #include "commands.h"
 #include "error.h"
@@ -16,7 +17,7 @@ namespace {
 // --scene interactive (app/bench_interactive.h) from the parsed options: --volume (with its raw
 // options, --tf and an explicit --threshold) replaces the four volumes, --size the view,
 // --shade with the lighting options lights it.
-int run_interactive(const bench::BenchConfig& b, bool threshold_given, double target_fps, bool json) {
+int run_interactive(const bench::BenchConfig& b, bool threshold_given, double target_fps, int render_nice, bool json) {
   const Settings& s = b.settings;
   bench::InteractiveConfig c;
   // --shade and the lighting options light every scenario (the options without --shade change
@@ -33,6 +34,7 @@ int run_interactive(const bench::BenchConfig& b, bool threshold_given, double ta
   if (b.size) c.size = *b.size;
   c.threads = s.engine.threads, c.isa = s.engine.isa, c.log = b.log, c.target_fps = target_fps;
   c.layout = s.engine.layout;
+  c.render_nice = render_nice;
   bench::BenchResult info;
   info.cpu = bench::cpu_model();
   info.threads = s.engine.threads > 0 ? s.engine.threads : Renderer().max_threads();
@@ -61,6 +63,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   Settings& set = c.settings;
   bool interactive = false, threshold_given = false;
   double target_fps = 30;
+  int render_nice = ui::kViewerRenderNice;
   p.option("--scene", "S", "table1 (default) | large | all | interactive (the viewer's render loop, docs/viewer.md)",
            [&](const std::string& v) {
              interactive = v == "interactive";
@@ -73,6 +76,12 @@ int cmd_bench(const std::vector<std::string>& argv) {
            [&](const std::string& v) {
              target_fps = cli::to_double(v, "target-fps");
              if (target_fps != 15 && target_fps != 30 && target_fps != 60) throw Error("--target-fps must be 15, 30 or 60");
+           });
+  p.option("--render-nice", "N", "interactive scene: the render threads' nice increment, 0-19 (default the viewer's, " +
+               std::to_string(ui::kViewerRenderNice) + "; 0 = the driving thread's priority)",
+           [&](const std::string& v) {
+             render_nice = cli::to_int(v, "render-nice");
+             if (render_nice < 0 || render_nice > 19) throw Error("--render-nice must be in 0..19");
            });
   p.option("--volume", "VOLUME", "volume of the table1 scene (default ../shared/data/neghip_64x64x64_uint8.raw)",
            [&](const std::string& v) { set.volume = v; });
@@ -135,7 +144,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   if (!p.parse(argv)) return 0;
   if (!p.positional.empty())
     throw Error("bench takes no positional arguments (use --volume), got '" + p.positional[0] + "'");
-  if (interactive) return run_interactive(c, threshold_given && set.scene.threshold, target_fps, json);
+  if (interactive) return run_interactive(c, threshold_given && set.scene.threshold, target_fps, render_nice, json);
   if (report) {
     std::error_code ec;
     std::filesystem::create_directories(*report, ec);
