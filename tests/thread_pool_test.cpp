@@ -108,10 +108,15 @@ TEST(ThreadPool, APoolMadeByALoweredThreadRunsEveryWorkerAtItsPriority) {
     ok = lower_this_thread_priority(3);
     lowered = this_thread_nice();
     ThreadPool pool(2);
-    // Many indices with a short wait each, so that every slot takes part.
+    // Each slot records its nice at its first index and waits there until every slot has (so
+    // none can take the whole job before a sleeping worker wakes): all three take part.
+    std::atomic<int> arrived{0};
     pool.run(3 * 32, 3, [&](int, int slot) {
-      seen[size_t(slot)] = this_thread_nice();  // the same value from any index of a slot
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      if (seen[size_t(slot)] != -100) return;
+      seen[size_t(slot)] = this_thread_nice();
+      arrived++;
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (arrived.load() < 3 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
     });
   });
   t.join();
