@@ -205,16 +205,47 @@ double gradient_scale_for(const Volume& v, const std::vector<T>& src) {
 // gradient whose largest component k g would exceed q_max (127 or 32767) is first shrunk by
 // q_max / that component, which keeps its direction and gives it the largest magnitude that
 // fits. emit(index, stored value, qx, qy, qz), from several threads at once (disjoint indices).
+//
+// Inside the volume and with k = 2 j (j whole: always for 8-bit data, and 16-bit data whose
+// gradients fit), k g = j (hi - lo) is an integer, so its rounding is itself: a voxel whose three
+// j (hi - lo) fit q_max is stored by integer arithmetic, the value the double path gives, which
+// every other voxel (the faces, the shrunk ones) takes. The double path alone cost 0.9 s per
+// 256^3 volume on one core, paid by the first lit frame.
 template <class T, class Emit>
 void build_gradients(const Volume& v, const std::vector<T>& src, double k, int q_max, Emit emit) {
-  for_each_slab(v.dims[2], slab_parts(v), [&](int, int z0, int z1) {
-    for_each_gradient(v, src, z0, z1, false, [&](size_t i, const double g[3]) {
+  const double jd = k / 2;
+  const int64_t j = jd >= 1 && jd <= q_max && jd == std::floor(jd) ? int64_t(jd) : 0;  // 0: no integer path
+  const int nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
+  const size_t sy = size_t(nx), sz = size_t(nx) * size_t(ny);
+  for_each_slab(nz, slab_parts(v), [&](int, int z0, int z1) {
+    auto generic = [&](int x, int y, int z) {
+      double g[3];
+      central_gradient(v, src, x, y, z, false, g);
       const double top = std::max({std::abs(g[0]), std::abs(g[1]), std::abs(g[2])}) * k;
       const double f = top > q_max ? k * (q_max / top) : k;
       int q[3];
       for (int a = 0; a < 3; ++a) q[a] = int(std::clamp(std::lround(g[a] * f), -long(q_max), long(q_max)));
+      const size_t i = v.index(x, y, z);
       emit(i, src[i], q[0], q[1], q[2]);
-    });
+    };
+    for (int z = z0; z < z1; ++z)
+      for (int y = 0; y < ny; ++y) {
+        if (!j || z == 0 || z + 1 >= nz || y == 0 || y + 1 >= ny || nx < 3) {
+          for (int x = 0; x < nx; ++x) generic(x, y, z);
+          continue;
+        }
+        generic(0, y, z);
+        const size_t row = v.index(0, y, z);
+        for (int x = 1; x + 1 < nx; ++x) {
+          const size_t i = row + size_t(x);
+          const int64_t qx = j * (int64_t(src[i + 1]) - int64_t(src[i - 1]));
+          const int64_t qy = j * (int64_t(src[i + sy]) - int64_t(src[i - sy]));
+          const int64_t qz = j * (int64_t(src[i + sz]) - int64_t(src[i - sz]));
+          if (std::max({std::abs(qx), std::abs(qy), std::abs(qz)}) > q_max) generic(x, y, z);
+          else emit(i, src[i], int(qx), int(qy), int(qz));
+        }
+        generic(nx - 1, y, z);
+      }
   });
 }
 
