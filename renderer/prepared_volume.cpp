@@ -380,19 +380,17 @@ EmptySpaceMap classify_macrocells(const PreparedVolume& v, const BakedTables& t)
   // max only through the last, so both are computed once per stored value (the values present:
   // up to 256 for 8-bit data) instead of once per macrocell; the same float expressions as
   // before give the same cells.
-  uint16_t vmax = 0;
-  for (size_t i = 0; i < n; ++i) vmax = std::max({vmax, g.min[i], g.max[i]});
+  uint16_t vmax = 0;  // a cell's min is at most its max
+  for (size_t i = 0; i < n; ++i) vmax = std::max(vmax, g.max[i]);
   const size_t values = size_t(vmax) + 1;
   std::vector<uint32_t> lo_prefix(values), hi_prefix(values);
   const float top = float(t.size - 1);
-  // A lookup at u reads cell min(floor(u), size - 2) (both endpoints of it): range_is_empty().
-  auto cell_of = [&](float u) { return size_t(std::clamp(int(std::floor(u)), 0, t.size - 2)); };
   for (size_t q = 0; q < values; ++q) {
     // The same float map as the kernel's, widened by half a table entry on each side so that
     // rounding in the interpolated sample position can never reach an unclassified cell.
     const float u = std::clamp(float(q) * t.coord_scale + t.coord_offset, 0.0f, top);
-    lo_prefix[q] = t.cell_prefix[cell_of(u - 0.5f)];
-    hi_prefix[q] = t.cell_prefix[cell_of(u + 0.5f) + 1];
+    lo_prefix[q] = t.cell_prefix[size_t(t.cell_at(u - 0.5f))];
+    hi_prefix[q] = t.cell_prefix[size_t(t.cell_at(u + 0.5f)) + 1];
   }
   m.empty_count = mark_empty(g.min.data(), g.max.data(), n, lo_prefix.data(), hi_prefix.data(), m.empty.data());
   // Halve the grid until one group is left.

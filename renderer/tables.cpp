@@ -40,11 +40,10 @@ double BakedTables::coord_of(double value) const {
   return (value - window.lo) * (size - 1) / (window.hi - window.lo);
 }
 
+int BakedTables::cell_at(float u) const { return std::clamp(int(std::floor(u)), 0, size - 2); }
+
 bool BakedTables::range_is_empty(float u_lo, float u_hi) const {
-  // A lookup at u reads cell min(floor(u), size - 2) (both endpoints of it).
-  auto cell = [&](float u) { return std::clamp(int(std::floor(u)), 0, size - 2); };
-  int c0 = cell(u_lo), c1 = cell(u_hi);
-  return cell_prefix[size_t(c1) + 1] == cell_prefix[size_t(c0)];
+  return cell_prefix[size_t(cell_at(u_hi)) + 1] == cell_prefix[size_t(cell_at(u_lo))];
 }
 
 namespace {

@@ -111,6 +111,9 @@ struct BakedTables {
   // value range [a, b] is empty when no cell it reads is non-zero.
   std::vector<uint32_t> cell_prefix;
 
+  // The table cell a lookup at table coordinate u reads (both its endpoints): min(floor(u),
+  // size - 2), clamped at 0.
+  int cell_at(float u) const;
   // Table cells a segment with values in [u_lo, u_hi] (table coordinates) can read.
   bool range_is_empty(float u_lo, float u_hi) const;
   // Table coordinate of a data value (unclamped).
